@@ -88,11 +88,15 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     min_acceleration_excitation: 0.1  # m/s^2 spread of the measured acceleration
     prior_gyro_bias_information: 100.0   # (rad/s)^-2, ORB-SLAM3's
     prior_accel_bias_information: 400.0  # (m/s^2)^-2: sigma 0.05 (ORB-SLAM3 mono: 1e10)
-    max_scale_sigma: 0.02           # relative; a worse-conditioned estimate is retried later
+    visual_position_sigma: 0.01     # m: keyframe position noise of the young visual map
+    max_scale_sigma: 0.05           # relative: the map turns metric (provisionally) below it
+    confirm_max_scale_sigma: 0.02   # re-solved per keyframe; the VI phase starts below it
     max_gravity_sigma_rad: 0.02
     refine_after_s: [5.0, 15.0]     # re-estimate scale and gravity after this much map
+    refine_visual_ba_iterations: 20  # visual-only global BA before each re-estimate
     full_ba_window: 200             # keyframes in the VI BA after each (re)initialisation
     full_ba_iterations: 15
+    full_ba_gravity: true           # that BA re-estimates the gravity direction with the map
   ba:                               # VI local BA (paper Eq. 5)
     window: 10                      # keyframes optimised with velocity and biases
     max_fixed_keyframes: 200        # covisible keyframes held fixed

@@ -120,9 +120,12 @@ void RunSlam(const RunArgs& args) {
   j["sensor"] = options.inertial.enabled ? "visual-inertial" : "monocular";
   if (options.inertial.enabled) {
     nlohmann::json& imu = j["inertial"];
-    imu["initialized"] = st.imu_initialized;
-    imu["init_time_s"] = st.imu_init_time_s;  // from the first image
+    imu["initialized"] = st.imu_initialized;  // the visual-inertial phase started
+    imu["init_time_s"] = st.imu_init_time_s;  // from the first image: metric, provisionally
     imu["scale_at_init"] = st.imu_init_scale;
+    imu["provisional_scales"] = st.imu_provisional_scales;
+    imu["vi_time_s"] = st.imu_confirm_time_s;  // from the first image: VI BA and tracking
+    imu["vi_scale_sigma"] = st.imu_confirm_scale_sigma;
     imu["init_attempts"] = st.imu_init_attempts;
     imu["refinements"] = st.imu_refinements;
     imu["refinement_scales"] = st.imu_refine_scales;

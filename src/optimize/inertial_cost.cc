@@ -33,6 +33,29 @@ void SetPoseJacobian(const Eigen::Matrix<double, 9, 9>& W, const Eigen::Matrix<d
   J.col(6).setZero();
 }
 
+// The whitened residual and the state Jacobians (blocks 0-5) of InertialCost at gravity g_w.
+void EvaluateInertial(const imu::Preintegrated& preintegrated, const Eigen::Matrix<double, 9, 9>& W,
+                      const Eigen::Vector3d& g_w, double const* const* parameters,
+                      double* residuals, double** jacobians) {
+  const imu::NavState state_i = StateOf(parameters[0], parameters[1]);
+  const imu::NavState state_j = StateOf(parameters[4], parameters[5]);
+  imu::ImuBias bias_i;
+  bias_i.gyro = Eigen::Map<const Eigen::Vector3d>(parameters[2]);
+  bias_i.accel = Eigen::Map<const Eigen::Vector3d>(parameters[3]);
+  imu::InertialJacobians J;
+  const bool want_jacobians = jacobians != nullptr;
+  const imu::Vector9d r0 = imu::InertialResidual(preintegrated, state_i, state_j, bias_i, g_w,
+                                                 want_jacobians ? &J : nullptr);
+  Eigen::Map<imu::Vector9d>{residuals} = W * r0;
+  if (!want_jacobians) return;
+  if (jacobians[0] != nullptr) SetPoseJacobian(W, J.d_p_i, J.d_phi_i, jacobians[0]);
+  if (jacobians[1] != nullptr) Eigen::Map<RowMajor93>{jacobians[1]} = W * J.d_v_i;
+  if (jacobians[2] != nullptr) Eigen::Map<RowMajor93>{jacobians[2]} = W * J.d_bg_i;
+  if (jacobians[3] != nullptr) Eigen::Map<RowMajor93>{jacobians[3]} = W * J.d_ba_i;
+  if (jacobians[4] != nullptr) SetPoseJacobian(W, J.d_p_j, J.d_phi_j, jacobians[4]);
+  if (jacobians[5] != nullptr) Eigen::Map<RowMajor93>{jacobians[5]} = W * J.d_v_j;
+}
+
 }  // namespace
 
 Eigen::MatrixXd SqrtInformation(const Eigen::MatrixXd& covariance) {
@@ -58,24 +81,34 @@ InertialCost::InertialCost(std::shared_ptr<const imu::Preintegrated> preintegrat
 
 bool InertialCost::Evaluate(double const* const* parameters, double* residuals,
                             double** jacobians) const {
-  const imu::NavState state_i = StateOf(parameters[0], parameters[1]);
-  const imu::NavState state_j = StateOf(parameters[4], parameters[5]);
-  imu::ImuBias bias_i;
-  bias_i.gyro = Eigen::Map<const Eigen::Vector3d>(parameters[2]);
-  bias_i.accel = Eigen::Map<const Eigen::Vector3d>(parameters[3]);
-  imu::InertialJacobians J;
-  const bool want_jacobians = jacobians != nullptr;
-  const imu::Vector9d r0 = imu::InertialResidual(*preintegrated_, state_i, state_j, bias_i, g_w_,
-                                                 want_jacobians ? &J : nullptr);
-  Eigen::Map<imu::Vector9d>{residuals} = sqrt_information_ * r0;
-  if (!want_jacobians) return true;
-  const Eigen::Matrix<double, 9, 9>& W = sqrt_information_;
-  if (jacobians[0] != nullptr) SetPoseJacobian(W, J.d_p_i, J.d_phi_i, jacobians[0]);
-  if (jacobians[1] != nullptr) Eigen::Map<RowMajor93>{jacobians[1]} = W * J.d_v_i;
-  if (jacobians[2] != nullptr) Eigen::Map<RowMajor93>{jacobians[2]} = W * J.d_bg_i;
-  if (jacobians[3] != nullptr) Eigen::Map<RowMajor93>{jacobians[3]} = W * J.d_ba_i;
-  if (jacobians[4] != nullptr) SetPoseJacobian(W, J.d_p_j, J.d_phi_j, jacobians[4]);
-  if (jacobians[5] != nullptr) Eigen::Map<RowMajor93>{jacobians[5]} = W * J.d_v_j;
+  EvaluateInertial(*preintegrated_, sqrt_information_, g_w_, parameters, residuals, jacobians);
+  return true;
+}
+
+InertialGravityCost::InertialGravityCost(std::shared_ptr<const imu::Preintegrated> preintegrated,
+                                         double gravity_magnitude)
+    : preintegrated_(std::move(preintegrated)), gravity_magnitude_(gravity_magnitude) {
+  assert(preintegrated_ != nullptr);
+  sqrt_information_ = SqrtInformation(preintegrated_->covariance());
+}
+
+bool InertialGravityCost::Evaluate(double const* const* parameters, double* residuals,
+                                   double** jacobians) const {
+  const Eigen::Map<const Eigen::Vector3d> u(parameters[6]);
+  const Eigen::Vector3d g_w = gravity_magnitude_ * u.normalized();
+  EvaluateInertial(*preintegrated_, sqrt_information_, g_w, parameters, residuals, jacobians);
+  if (jacobians == nullptr || jacobians[6] == nullptr) return true;
+  const Eigen::Matrix3d R_bi_w = BlockToPose(parameters[0]).so3().Inverse().matrix();
+  const double dT = preintegrated_->delta_time();
+  // d g_w / d u = G (I - n n^T) / |u|, n = u / |u|: the exact derivative of the normalisation
+  // (its radial part is orthogonal to the sphere's tangent, where Ceres moves u).
+  const Eigen::Vector3d n = u.normalized();
+  const Eigen::Matrix3d dg_du =
+      gravity_magnitude_ / u.norm() * (Eigen::Matrix3d::Identity() - n * n.transpose());
+  Eigen::Matrix<double, 9, 3> d_u = Eigen::Matrix<double, 9, 3>::Zero();
+  d_u.middleRows<3>(3) = -dT * R_bi_w * dg_du;
+  d_u.bottomRows<3>() = -0.5 * dT * dT * R_bi_w * dg_du;
+  Eigen::Map<RowMajor93>{jacobians[6]} = sqrt_information_ * d_u;
   return true;
 }
 

@@ -47,6 +47,30 @@ class InertialCost final : public ceres::SizedCostFunction<9, 7, 3, 3, 3, 7, 3> 
   Eigen::Matrix<double, 9, 9> sqrt_information_;
 };
 
+/// InertialCost with the gravity direction as a seventh parameter block: g_w = G u, u a unit
+/// 3-vector in the world frame (ceres::SphereManifold<3>), G = `gravity_magnitude`. For the
+/// full VI BA after an IMU initialisation, which re-estimates the tilt of the world jointly
+/// with the visual map (as VI-DSO optimises gravity and scale jointly with its photometric
+/// residuals, von Stumberg et al., ICRA 2018): the inertial-only estimate's tilt error (about
+/// 1 deg from centimetres of visual noise over the first 2 s) would otherwise stay frozen in
+/// the map while the BA turns it into wrong accelerometer biases and scale.
+///
+/// Blocks: pose_i, v_i, bg_i, ba_i, pose_j, v_j as InertialCost, then u (3; normalised before
+/// use). The Jacobian in u is the ambient one: d r_v / d u = -R_i^T dT dg/du,
+/// d r_p / d u = -1/2 R_i^T dT^2 dg/du, dg/du = G (I - n n^T) / |u|, n = u / |u|.
+class InertialGravityCost final : public ceres::SizedCostFunction<9, 7, 3, 3, 3, 7, 3, 3> {
+ public:
+  InertialGravityCost(std::shared_ptr<const imu::Preintegrated> preintegrated,
+                      double gravity_magnitude);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  std::shared_ptr<const imu::Preintegrated> preintegrated_;
+  double gravity_magnitude_;
+  Eigen::Matrix<double, 9, 9> sqrt_information_;
+};
+
 /// Bias random walk between i and j (Forster et al. 2017, Eq. 48; ORB-SLAM3 EdgeGyroRW and
 /// EdgeAccRW in one): r = W [bg_j - bg_i; ba_j - ba_i], W = SqrtInformation of the 6x6 [bg, ba]
 /// covariance (Preintegrated::bias_walk_covariance() of the interval). Blocks: bg_i, ba_i,

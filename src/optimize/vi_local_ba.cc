@@ -1,6 +1,7 @@
 #include "optimize/vi_local_ba.h"
 
 #include <ceres/manifold.h>
+#include <ceres/sphere_manifold.h>
 
 #include <algorithm>
 #include <map>
@@ -56,12 +57,17 @@ ViBAProblem GatherViBAProblem(const map::Map& map, map::KeyframeId current,
     }
     chain.push_back(previous);
   }
+  bool chain_start = false;  // the oldest state's velocity and biases free
   if (fixed == map::kNoId) {
     // The chain reached its start: its oldest keyframe holds the gauge (4 dof are unobservable
-    // with an IMU: position and yaw).
+    // with an IMU: position and yaw; its pose fixes 6, the extra 2 are the tilt, which
+    // estimate_gravity frees). A local window fixes its velocity and biases too (ORB-SLAM3);
+    // the full BA with estimate_gravity leaves them free, since fixed they would pin the scale
+    // and the biases of the whole chain to the initial guess.
     if (chain.size() < 2) return problem;
     fixed = chain.back();
     chain.pop_back();
+    chain_start = options.estimate_gravity;
   }
   std::reverse(chain.begin(), chain.end());  // oldest first
 
@@ -109,7 +115,7 @@ ViBAProblem GatherViBAProblem(const map::Map& map, map::KeyframeId current,
     const map::KeyframeInertial& inertial = *map.keyframe(states[k])->inertial;
     ViBAProblem::State state;
     state.pose = pose_index.at(states[k]);
-    state.fixed = k == 0;
+    state.fixed = k == 0 && !chain_start;
     ToArray(inertial.v_w, &state.v_w);
     ToArray(inertial.bias.gyro, &state.bg);
     ToArray(inertial.bias.accel, &state.ba);
@@ -128,8 +134,16 @@ ViBAProblem GatherViBAProblem(const map::Map& map, map::KeyframeId current,
 void SolveViBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_c,
                       const Eigen::Vector3d& g_w, const ViLocalBAOptions& options,
                       ViBAProblem* problem, BAStats* stats) {
+  const double gravity_magnitude = g_w.norm();
+  Eigen::Map<Eigen::Vector3d>(problem->gravity_direction.data()) = g_w / gravity_magnitude;
+  ceres::SphereManifold<3> sphere;  // outlives the solve (the problem does not own it)
   const auto add_inertial = [&](ceres::Problem* ceres_problem,
                                 ceres::ParameterBlockOrdering* ordering) {
+    double* gravity = problem->gravity_direction.data();
+    if (options.estimate_gravity) {
+      ceres_problem->AddParameterBlock(gravity, 3, &sphere);
+      ordering->AddElementToGroup(gravity, 2);
+    }
     for (ViBAProblem::State& state : problem->states) {
       for (double* block : {state.v_w.data(), state.bg.data(), state.ba.data()}) {
         ceres_problem->AddParameterBlock(block, 3);
@@ -147,8 +161,15 @@ void SolveViBAProblem(const camera::Equirectangular& camera, const core::SE3& T_
       double* pose_i = problem->visual.poses[i.pose].block.data();
       double* pose_j = problem->visual.poses[j.pose].block.data();
       // No robust kernel: the preintegration is trusted (ORB-SLAM3's LocalInertialBA).
-      ceres_problem->AddResidualBlock(new InertialCost(edge.preintegrated, g_w), nullptr, pose_i,
-                                      i.v_w.data(), i.bg.data(), i.ba.data(), pose_j, j.v_w.data());
+      if (options.estimate_gravity) {
+        ceres_problem->AddResidualBlock(
+            new InertialGravityCost(edge.preintegrated, gravity_magnitude), nullptr, pose_i,
+            i.v_w.data(), i.bg.data(), i.ba.data(), pose_j, j.v_w.data(), gravity);
+      } else {
+        ceres_problem->AddResidualBlock(new InertialCost(edge.preintegrated, g_w), nullptr, pose_i,
+                                        i.v_w.data(), i.bg.data(), i.ba.data(), pose_j,
+                                        j.v_w.data());
+      }
       ceres_problem->AddResidualBlock(new BiasWalkCost(edge.preintegrated->bias_walk_covariance()),
                                       nullptr, i.bg.data(), i.ba.data(), j.bg.data(), j.ba.data());
     }
@@ -176,7 +197,9 @@ void ApplyViBAProblem(const camera::Equirectangular& camera, const core::SE3& T_
 
 BAStats ViLocalBundleAdjustment(map::Map& map, map::KeyframeId current,
                                 const camera::Equirectangular& camera, const core::SE3& T_b_c,
-                                const Eigen::Vector3d& g_w, const ViLocalBAOptions& options) {
+                                const Eigen::Vector3d& g_w, const ViLocalBAOptions& options,
+                                core::SO3* R_new_old) {
+  if (R_new_old != nullptr) *R_new_old = core::SO3();
   BAStats stats;
   ViBAProblem problem;
   {
@@ -190,6 +213,13 @@ BAStats ViLocalBundleAdjustment(map::Map& map, map::KeyframeId current,
   {
     std::unique_lock lock(map.mutex());
     ApplyViBAProblem(camera, T_b_c, options, problem, &map, &stats);
+    if (options.estimate_gravity) {
+      const Eigen::Vector3d estimated =
+          Eigen::Map<const Eigen::Vector3d>(problem.gravity_direction.data()).normalized();
+      const core::SO3 R(Eigen::Quaterniond::FromTwoVectors(estimated, g_w.normalized()));
+      map.ApplyScaledRotation(R, 1.0);
+      if (R_new_old != nullptr) *R_new_old = R;
+    }
   }
   return stats;
 }

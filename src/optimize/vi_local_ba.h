@@ -39,6 +39,13 @@ struct ViLocalBAOptions {
   double line_delay_s = 0.0;
   /// Unset: ChooseLinearSolver (DENSE_SCHUR for a window). Landmarks are always eliminated.
   std::optional<ceres::LinearSolverType> linear_solver;
+  /// The gravity direction is a free unit vector (InertialGravityCost) and the map is rotated
+  /// afterwards so that gravity is g_w again. For the full VI BA after an IMU initialisation,
+  /// when the window reaches the start of the chain: the oldest keyframe's pose then holds the
+  /// gauge and the world's tilt is observable. A local window keeps gravity fixed. When the
+  /// window reaches the chain's start, the oldest keyframe's velocity and biases are then free
+  /// too (its pose alone holds the gauge).
+  bool estimate_gravity = false;
   /// Optional: the solve stops at the next iteration once *abort is true (ORB-SLAM's
   /// mbAbortBA, raised when a new keyframe arrives); the iterate reached so far is kept.
   const std::atomic<bool>* abort = nullptr;
@@ -54,7 +61,10 @@ struct ViBAProblem {
     std::array<double, 3> v_w{};  ///< m/s, world
     std::array<double, 3> bg{};   ///< rad/s
     std::array<double, 3> ba{};   ///< m/s^2
-    bool fixed = false;           ///< the keyframe before the window: pose, v and biases fixed
+    /// The keyframe before the window: v and biases fixed (its pose is fixed in `visual`).
+    /// With estimate_gravity, the chain's oldest keyframe when the window reaches the chain's
+    /// start has a fixed pose only, and fixed = false.
+    bool fixed = false;
   };
   std::vector<State> states;
   /// states[from] -> states[to] (to = from + 1): InertialCost and BiasWalkCost.
@@ -64,6 +74,8 @@ struct ViBAProblem {
     std::shared_ptr<const imu::Preintegrated> preintegrated;
   };
   std::vector<InertialEdge> inertial_edges;
+  /// The gravity direction, world frame, unit; a free block when options.estimate_gravity.
+  std::array<double, 3> gravity_direction{0.0, 0.0, -1.0};
 };
 
 /// Gathers the problem of ViLocalBundleAdjustment: the window follows inertial->previous from
@@ -105,8 +117,14 @@ void ApplyViBAProblem(const camera::Equirectangular& camera, const core::SE3& T_
 /// estimate ends far from its from_previous->linearization_bias() (the first-order error
 /// grows with |db|^2), the caller should replace from_previous by a copy reintegrated at the
 /// new bias (Preintegrated::Reintegrate), with a threshold of its choosing.
+///
+/// With options.estimate_gravity the map is then rotated by the minimal rotation R_new_old
+/// that takes the estimated gravity direction onto g_w's (Map::ApplyScaledRotation(R, 1)),
+/// which *R_new_old receives when not null (the identity otherwise): whatever the caller keeps
+/// in the world frame must follow it.
 BAStats ViLocalBundleAdjustment(map::Map& map, map::KeyframeId current,
                                 const camera::Equirectangular& camera, const core::SE3& T_b_c,
-                                const Eigen::Vector3d& g_w, const ViLocalBAOptions& options);
+                                const Eigen::Vector3d& g_w, const ViLocalBAOptions& options,
+                                core::SO3* R_new_old = nullptr);
 
 }  // namespace panoair::optimize

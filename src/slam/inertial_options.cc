@@ -39,6 +39,9 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
     init.Get("refine_after_s", &o->init.refine_after_s);
     init.GetInRange("full_ba_window", &o->init.full_ba_window, 2, 100000);
     init.GetInRange("full_ba_iterations", &o->init.full_ba_iterations, 1, 1000);
+    init.Get("full_ba_gravity", &o->init.full_ba_gravity);
+    init.GetInRange("refine_visual_ba_iterations", &o->init.refine_visual_ba_iterations, 0, 1000);
+    init.GetInRange("confirm_max_scale_sigma", &o->init.confirm_max_scale_sigma, 1e-6, 10.0);
     init.Finish();
   }
   {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 namespace panoair::slam {
@@ -79,30 +80,64 @@ void System::UpdateInertial() {
   // The map changes frame: nothing may be mid-way through it. Between two frames tracking
   // holds nothing; local mapping finishes its queue first.
   mapping_stage_->Drain();
+  const bool unbent =
+      vi_initializer_->PrepareRefinement(*map_, camera_, options_.mapping.ba.residual);
   const std::optional<MapTransform> transform = vi_initializer_->Solve(*map_);
   stats_.imu_init_attempts = vi_initializer_->attempts();
-  if (!transform) return;
+  if (!transform) {
+    // A failed refinement after the visual BA: the VI BA brings velocities and biases back.
+    if (unbent) FullViBundleAdjustment();
+    return;
+  }
   {
     std::unique_lock lock(map_->mutex());
     vi_initializer_->Apply(*transform, map_.get());
   }
   FollowMapTransform(*transform);
-  vi_initializer_->FullBundleAdjustment(*map_, camera_, g_w_, options_.mapping.ba.residual);
+  const double image_time_s =
+      1e-9 * static_cast<double>(records_.empty() ? 0 : records_.back().t_ns - first_image_ns_);
+  const imu::ImuBias& b = transform->result.bias;
   if (transform->first) {
-    stats_.imu_initialized = true;
     stats_.imu_init_scale = transform->scale;
-    stats_.imu_init_time_s =
-        1e-9 * static_cast<double>(records_.empty() ? 0 : records_.back().t_ns - first_image_ns_);
-    const imu::ImuBias& b = transform->result.bias;
+    stats_.imu_init_time_s = image_time_s;
     spdlog::info(
-        "run: IMU initialised after {:.2f} s of map, scale {:.4f}, {} keyframes, bias gyro "
-        "({:.5f}, {:.5f}, {:.5f}) accel ({:.4f}, {:.4f}, {:.4f})",
-        transform->map_time_s, transform->scale, transform->result.velocities.size(), b.gyro.x(),
-        b.gyro.y(), b.gyro.z(), b.accel.x(), b.accel.y(), b.accel.z());
-  } else {
-    ++stats_.imu_refinements;
-    stats_.imu_refine_scales.push_back(transform->scale);
+        "run: map metric after {:.2f} s of map, scale {:.4f} (sigma {:.1f} %), {} keyframes, "
+        "bias gyro ({:.5f}, {:.5f}, {:.5f}) accel ({:.4f}, {:.4f}, {:.4f})",
+        transform->map_time_s, transform->scale, 100 * transform->result.scale_sigma,
+        transform->result.velocities.size(), b.gyro.x(), b.gyro.y(), b.gyro.z(), b.accel.x(),
+        b.accel.y(), b.accel.z());
+  } else if (!transform->confirms) {
+    if (vi_initializer_->initialized()) {
+      ++stats_.imu_refinements;
+      stats_.imu_refine_scales.push_back(transform->scale);
+    } else {
+      stats_.imu_provisional_scales.push_back(transform->scale);
+    }
   }
+  if (transform->confirms) {
+    stats_.imu_initialized = true;
+    stats_.imu_confirm_time_s = image_time_s;
+    stats_.imu_confirm_scale_sigma = transform->result.scale_sigma;
+    spdlog::info(
+        "run: visual-inertial after {:.2f} s of map (scale sigma {:.2f} %), bias gyro ({:.5f}, "
+        "{:.5f}, {:.5f}) accel ({:.4f}, {:.4f}, {:.4f})",
+        transform->map_time_s, 100 * transform->result.scale_sigma, b.gyro.x(), b.gyro.y(),
+        b.gyro.z(), b.accel.x(), b.accel.y(), b.accel.z());
+  }
+  if (!vi_initializer_->initialized()) return;  // provisional: the map stays visual
+  FullViBundleAdjustment();
+}
+
+void System::FullViBundleAdjustment() {
+  core::SO3 R_gravity;
+  vi_initializer_->FullBundleAdjustment(*map_, camera_, g_w_, options_.mapping.ba.residual,
+                                        &R_gravity);
+  // The BA's gravity correction turned the world: frame state follows as for a refinement.
+  MapTransform tilt;
+  tilt.R_new_old = R_gravity;
+  spdlog::debug("run: the VI BA turned gravity by {:.3f} deg",
+                R_gravity.Log().norm() * 180.0 / M_PI);
+  FollowMapTransform(tilt);
 }
 
 void System::FollowMapTransform(const MapTransform& transform) {

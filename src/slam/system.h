@@ -50,9 +50,16 @@ struct SystemStats {
   int ba_aborted = 0;        ///< local BAs stopped early by a new keyframe
 
   // Visual-inertial mode.
-  bool imu_initialized = false;
-  double imu_init_time_s = 0;  ///< from the first image to the IMU initialisation
-  double imu_init_scale = 0;   ///< metres per unit of the visual map at the initialisation
+  bool imu_initialized = false;  ///< the visual-inertial phase started
+  /// From the first image to the first inertial estimate (the map metric and gravity-aligned,
+  /// provisionally: mapping and tracking stay visual).
+  double imu_init_time_s = 0;
+  double imu_init_scale = 0;  ///< metres per unit of the visual map at that estimate
+  /// Scale corrections of the re-solved estimates while provisional (~1).
+  std::vector<double> imu_provisional_scales;
+  /// From the first image to the start of the visual-inertial phase, and the scale sigma then.
+  double imu_confirm_time_s = 0;
+  double imu_confirm_scale_sigma = 0;
   int imu_init_attempts = 0;
   int imu_refinements = 0;
   std::vector<double> imu_refine_scales;  ///< scale correction of each refinement (~1)
@@ -114,6 +121,8 @@ class System {
   /// local mapping drained, and makes everything kept in the map's frame follow.
   void UpdateInertial();
   void FollowMapTransform(const MapTransform& transform);
+  /// The initialiser's full VI BA, and its gravity correction followed.
+  void FullViBundleAdjustment();
 
   camera::Equirectangular camera_;
   core::SE3 T_b_c_;       ///< the mount the optimisation uses now

@@ -4,6 +4,8 @@
 #include <shared_mutex>
 #include <stdexcept>
 
+#include "optimize/global_ba.h"
+
 namespace panoair::slam {
 
 void ViInitializerOptions::Check() const {
@@ -12,6 +14,12 @@ void ViInitializerOptions::Check() const {
     if (!(refine_after_s[i] > 0) || (i > 0 && !(refine_after_s[i] > refine_after_s[i - 1]))) {
       throw std::invalid_argument("inertial.refine_after_s must be positive and ascending");
     }
+  }
+  if (!(confirm_max_scale_sigma > 0)) {
+    throw std::invalid_argument("inertial.init.confirm_max_scale_sigma must be positive");
+  }
+  if (refine_visual_ba_iterations < 0) {
+    throw std::invalid_argument("inertial.init.refine_visual_ba_iterations must be >= 0");
   }
   if (full_ba_window < 2) throw std::invalid_argument("inertial.full_ba_window must be >= 2");
   if (full_ba_iterations < 1) {
@@ -26,6 +34,7 @@ ViInitializer::ViInitializer(const ViInitializerOptions& options, const core::SE
 }
 
 void ViInitializer::Reset() {
+  metric_ = false;
   initialized_ = false;
   refinements_done_ = 0;
   attempts_ = 0;
@@ -85,11 +94,19 @@ std::optional<MapTransform> ViInitializer::Solve(const map::Map& map) {
       return std::nullopt;
     }
     ++attempts_;
-    transform.result = SolveWithLeverArm(chain);
-    transform.first = true;
-    // The monocular body is the camera centre (T_b_c_visual has no lever arm); the IMU's is
-    // T_b_c's: T_w_b = T_w_c T_c_b, so T_old_new = T_b_c_visual T_b_c^-1.
-    transform.T_old_new_body = T_b_c_visual_ * T_b_c_.Inverse();
+    if (!metric_) {
+      transform.result = SolveWithLeverArm(chain);
+      transform.first = true;
+      // The monocular body is the camera centre (T_b_c_visual has no lever arm); the IMU's is
+      // T_b_c's: T_w_b = T_w_c T_c_b, so T_old_new = T_b_c_visual T_b_c^-1.
+      transform.T_old_new_body = T_b_c_visual_ * T_b_c_.Inverse();
+    } else {
+      // Provisionally metric: the keyframes' bodies are the IMU's already, the estimate is
+      // solved afresh (scale ~1) on the longer chain.
+      transform.result = optimize::InitializeInertial(chain, options_.solver);
+    }
+    transform.confirms = transform.result.success &&
+                         transform.result.scale_sigma <= options_.confirm_max_scale_sigma;
   } else {
     if (refinements_done_ >= options_.refine_after_s.size() ||
         map_time_s < options_.refine_after_s[refinements_done_]) {
@@ -100,13 +117,10 @@ std::optional<MapTransform> ViInitializer::Solve(const map::Map& map) {
     refine.min_keyframes = 3;
     refine.min_duration_s = 0;
     refine.min_acceleration_excitation = 0;
-    imu::ImuBias bias;
-    {
-      std::shared_lock lock(map.mutex());
-      const map::Keyframe* newest = map.keyframe(map.last_keyframe());
-      if (newest != nullptr && newest->inertial) bias = newest->inertial->bias;
-    }
-    transform.result = optimize::RefineInertial(chain, bias, refine);
+    refine.max_scale_sigma = options_.confirm_max_scale_sigma;
+    // Afresh on the visual optimum (PrepareRefinement): the keyframes' velocities are those of
+    // the bent map, not a guess to start from.
+    transform.result = optimize::InitializeInertial(chain, refine);
   }
   last_ = transform.result;
   if (!transform.result.success) return std::nullopt;
@@ -135,24 +149,37 @@ void ViInitializer::Apply(const MapTransform& transform, map::Map* map) {
     }
   }
   if (transform.first) map->TransformBodyFrames(transform.T_old_new_body);
-  map->set_imu_initialized(true);
-  initialized_ = true;
+  metric_ = true;
+  if (transform.confirms) initialized_ = true;
+  map->set_imu_initialized(initialized_);
+}
+
+bool ViInitializer::PrepareRefinement(map::Map& map, const camera::Equirectangular& camera,
+                                      camera::ResidualKind residual) const {
+  if (!initialized_ || options_.refine_visual_ba_iterations <= 0) return false;
+  optimize::GlobalBAOptions visual;
+  visual.residual = residual;
+  visual.max_iterations = options_.refine_visual_ba_iterations;
+  optimize::GlobalBundleAdjustment(map, camera, T_b_c_, visual);
+  return true;
 }
 
 optimize::BAStats ViInitializer::FullBundleAdjustment(map::Map& map,
                                                       const camera::Equirectangular& camera,
                                                       const Eigen::Vector3d& g_w,
-                                                      camera::ResidualKind residual) const {
+                                                      camera::ResidualKind residual,
+                                                      core::SO3* R_new_old) const {
   optimize::ViLocalBAOptions ba;
   ba.residual = residual;
   ba.window = options_.full_ba_window;
   ba.max_iterations = options_.full_ba_iterations;
+  ba.estimate_gravity = options_.full_ba_gravity;
   map::KeyframeId newest;
   {
     std::shared_lock lock(map.mutex());
     newest = map.last_keyframe();
   }
-  return optimize::ViLocalBundleAdjustment(map, newest, camera, T_b_c_, g_w, ba);
+  return optimize::ViLocalBundleAdjustment(map, newest, camera, T_b_c_, g_w, ba, R_new_old);
 }
 
 }  // namespace panoair::slam

@@ -16,13 +16,29 @@ namespace panoair::slam {
 /// solver.min_duration_s and solver.min_keyframes, retried on every later keyframe until it
 /// succeeds; then refinements with the VI BA between them, after refine_after_s seconds of map.
 struct ViInitializerOptions {
+  /// The inertial-only estimate; its max_scale_sigma gates the provisional metric map.
   optimize::InertialInitOptions solver;
+  /// The estimate is re-solved on every new keyframe while the map is only provisionally
+  /// metric; the visual-inertial phase (VI BA, VI tracking) starts once the estimate's scale
+  /// sigma is at most this. Before that the map stays a visual map moved into the metric,
+  /// gravity-aligned world: a VI BA started from a scale a few percent off bends the map to
+  /// fit it (the accelerometer bias and the tilt absorb the rest) and no later inertial-only
+  /// refinement sees the error again (measured on short_loop, docs/BENCHMARKS.md).
+  double confirm_max_scale_sigma = 0.02;
   /// Refinements of scale, gravity and biases this long after the first keyframe (ORB-SLAM3:
   /// 5 s and 15 s). Ascending.
   std::vector<double> refine_after_s = {5.0, 15.0};
+  /// Iterations of the visual-only global BA that precedes each refinement (0: none). The VI
+  /// BAs bend the map to agree with the IMU at the current scale and gravity, so an
+  /// inertial-only estimate on their poses only confirms them; the visual optimum restores
+  /// the poses the estimate needs (the refinement is then solved afresh, like the first).
+  int refine_visual_ba_iterations = 20;
   /// Keyframes in the full VI BA that follows an initialisation or a refinement.
   int full_ba_window = 200;
   int full_ba_iterations = 15;
+  /// The full VI BA estimates the gravity direction with the map (see
+  /// optimize::ViLocalBAOptions::estimate_gravity).
+  bool full_ba_gravity = true;
   void Check() const;
 };
 
@@ -35,15 +51,20 @@ struct MapTransform {
   core::SO3 R_new_old;
   double scale = 1.0;
   core::SE3 T_old_new_body;  ///< identity for a refinement
-  bool first = false;        ///< the IMU was initialised by it
+  bool first = false;        ///< the first metric transform (the body origin moves)
+  bool confirms = false;     ///< the visual-inertial phase starts with it
   optimize::InertialInitResult result;
   double map_time_s = 0;  ///< of the newest keyframe, since the map's first keyframe
 };
 
 /// Runs the initialisation and its refinements on a map whose keyframes carry the inertial
-/// chain. Two phases, so that the caller can run the solve off its own critical path:
-/// Solve reads the map under its shared lock and solves without a lock; Apply transforms the
-/// map under the unique lock. Deterministic.
+/// chain, in three phases: a first inertial-only estimate makes the visual map metric and
+/// gravity-aligned (provisional: mapping and tracking stay visual); it is re-solved on every
+/// new keyframe until its scale sigma reaches confirm_max_scale_sigma, which starts the
+/// visual-inertial phase (Map::imu_initialized()); refinements follow at refine_after_s. Two
+/// phases, so that the caller can run the solve off its own critical path: Solve reads the map
+/// under its shared lock and solves without a lock; Apply transforms the map under the unique lock.
+/// Deterministic.
 class ViInitializer {
  public:
   /// T_b_c_visual: the mount the monocular map was built with (its rotation, no lever arm);
@@ -57,6 +78,11 @@ class ViInitializer {
   /// map's shared lock.
   bool Due(const map::Map& map) const;
 
+  /// Before Solve, when a refinement is due: the visual-only global BA of
+  /// refine_visual_ba_iterations (locks itself; the caller must not hold map.mutex()).
+  /// Returns whether it ran.
+  bool PrepareRefinement(map::Map& map, const camera::Equirectangular& camera,
+                         camera::ResidualKind residual) const;
   /// Solves when one is due (first initialisation, or a refinement whose time has come) for
   /// the map as it is; nullopt when none is due or the solver failed (then it is retried on the
   /// next call). The caller must not hold map.mutex().
@@ -67,12 +93,18 @@ class ViInitializer {
   /// IMU initialised. The caller holds map->mutex() uniquely.
   void Apply(const MapTransform& transform, map::Map* map);
 
-  /// The VI BA over the newest full_ba_window keyframes after an Apply (locks itself).
+  /// The VI BA over the newest full_ba_window keyframes after an Apply (locks itself). With
+  /// full_ba_gravity it re-estimates the gravity direction and rotates the map so that gravity
+  /// is g_w again; *R_new_old (when not null) receives that rotation, which the caller's
+  /// world-frame state must follow.
   optimize::BAStats FullBundleAdjustment(map::Map& map, const camera::Equirectangular& camera,
-                                         const Eigen::Vector3d& g_w,
-                                         camera::ResidualKind residual) const;
+                                         const Eigen::Vector3d& g_w, camera::ResidualKind residual,
+                                         core::SO3* R_new_old = nullptr) const;
 
+  /// The visual-inertial phase has started (the map is imu_initialized()).
   bool initialized() const { return initialized_; }
+  /// A metric transform has been applied (provisional or confirmed).
+  bool metric() const { return metric_; }
   int attempts() const { return attempts_; }
   /// The last solver result (successful or not), for the stats.
   const std::optional<optimize::InertialInitResult>& last_result() const { return last_; }
@@ -85,6 +117,7 @@ class ViInitializer {
 
   ViInitializerOptions options_;
   core::SE3 T_b_c_visual_, T_b_c_;
+  bool metric_ = false;
   bool initialized_ = false;
   std::size_t refinements_done_ = 0;
   int attempts_ = 0;

@@ -171,6 +171,30 @@ TEST(InertialCostTest, NoiseFreeTruthGivesAZeroResidual) {
   EXPECT_LT(r.norm(), 0.1);
 }
 
+TEST(InertialGravityCostTest, EqualsInertialCostAtItsGravityWithMatchingJacobians) {
+  const InertialFixture f = MakeFixture(1.0, 1.5);
+  const double G = kGravityW.norm();
+  // A tilted, not normalised direction: the cost normalises it and its Jacobian says so.
+  const Eigen::Vector3d u =
+      1.3 * (core::SO3::Exp(Eigen::Vector3d(0.02, -0.015, 0)) * Eigen::Vector3d(0, 0, -1));
+  const InertialGravityCost cost(f.preintegrated, G);
+  std::vector<std::vector<double>> blocks = InertialBlocks(f);
+  blocks.push_back(Vec(u));
+  std::vector<const double*> params;
+  for (const auto& b : blocks) params.push_back(b.data());
+  imu::Vector9d r, r_fixed;
+  ASSERT_TRUE(cost.Evaluate(params.data(), r.data(), nullptr));
+  const InertialCost fixed(f.preintegrated, G * u.normalized());
+  ASSERT_TRUE(fixed.Evaluate(params.data(), r_fixed.data(), nullptr));
+  EXPECT_LE((r - r_fixed).cwiseAbs().maxCoeff(), 1e-12 * r.cwiseAbs().maxCoeff());
+  // The tilt is felt: 1 deg of gravity over 0.5 s is far above the velocity noise.
+  const InertialCost level(f.preintegrated, kGravityW);
+  imu::Vector9d r_level;
+  ASSERT_TRUE(level.Evaluate(params.data(), r_level.data(), nullptr));
+  EXPECT_GT((r - r_level).norm(), 10.0);
+  ExpectJacobiansMatch(cost, blocks, 1e-6, 1e-5);
+}
+
 TEST(SqrtInformationTest, ClampsSingularAndIndefiniteCovariances) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n(0.0, 1.0);

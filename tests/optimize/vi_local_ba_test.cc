@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstring>
 #include <set>
 
@@ -242,6 +243,57 @@ TEST_F(ViLocalBATest, ShortChainFixesItsOldestKeyframe) {
   Record("after", after);
   EXPECT_LT(after.position_m, 0.01);
   EXPECT_LT(after.velocity_mps, 0.01);
+}
+
+TEST_F(ViLocalBATest, FullBAWithGravityRecoversATiltedWorld) {
+  // The scene's IMU saw gravity along -z; the BA is told a gravity tilted by ~1 deg, as after
+  // an inertial-only estimate that got the tilt wrong, and starts from perturbed states.
+  const core::SO3 tilt = core::SO3::Exp(Eigen::Vector3d(0.012, -0.012, 0.0));  // ~0.97 deg
+  const Eigen::Vector3d g_told = tilt * kGravityW;
+  StateErrors with_gravity, without_gravity;
+  for (const bool estimate : {true, false}) {
+    ViScene vi = Make({}, 10, 1200);
+    std::vector<map::KeyframeId> free(vi.ids.begin() + 1, vi.ids.end());
+    const std::vector<map::LandmarkId> landmarks = Perturb(vi, free, 17);
+    ViLocalBAOptions options;
+    options.window = 50;
+    options.max_iterations = 30;
+    options.estimate_gravity = estimate;
+    core::SO3 R_new_old;
+    ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, g_told, options,
+                            &R_new_old);
+    if (estimate) {
+      // The map was rotated so that the estimated gravity is g_told: the rotation it took is
+      // the tilt (its axis is horizontal, so the minimal rotation is the tilt itself).
+      const Eigen::Vector3d estimated_down = R_new_old.Inverse() * g_told.normalized();
+      const double error_deg =
+          std::acos(std::min(1.0, estimated_down.dot(kGravityW.normalized()))) * 180.0 / M_PI;
+      RecordProperty("gravity_error_deg", std::to_string(error_deg));
+      EXPECT_LT(error_deg, 0.1);  // of the 0.97 deg told
+      EXPECT_LT((R_new_old.Inverse() * tilt).Log().norm() * 180.0 / M_PI, 0.1);
+      // Undone, the rotation gives the states in the truth's world.
+      vi.scene.map->ApplyScaledRotation(R_new_old.Inverse(), 1.0);
+    }
+    (estimate ? with_gravity : without_gravity) = ErrorsOf(vi, free, landmarks);
+  }
+  Record("with_gravity", with_gravity);
+  Record("without_gravity", without_gravity);
+  // From 0.15 m, 0.2 m/s and 0.05 m/s^2 of perturbation: the noise-free scene leaves a weakly
+  // observed direction (scale against the free oldest velocity and biases) of a few cm.
+  EXPECT_LT(with_gravity.position_m, 0.05);
+  EXPECT_LT(with_gravity.velocity_mps, 0.02);
+  EXPECT_LT(with_gravity.accel_bias, 0.02);
+  // With the tilt frozen in, the same BA turns the whole trajectory by it (0.3 m, 0.9 deg).
+  EXPECT_GT(without_gravity.position_m, 5 * with_gravity.position_m);
+  EXPECT_GT(without_gravity.rotation_deg, 0.5);
+}
+
+TEST_F(ViLocalBATest, GravityStaysFixedWithoutTheOption) {
+  ViScene vi = Make({}, 6, 600);
+  core::SO3 R_new_old = core::SO3::Exp(Eigen::Vector3d(0.1, 0, 0));
+  ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW,
+                          ViLocalBAOptions{}, &R_new_old);
+  EXPECT_EQ(R_new_old.Log().norm(), 0.0);
 }
 
 TEST_F(ViLocalBATest, NothingToDoWithoutInertialState) {
