@@ -11,7 +11,7 @@ BAStats GlobalBundleAdjustment(map::Map& map, const camera::Equirectangular& cam
   problem_options.chi2_threshold = options.chi2_threshold;
   problem_options.num_threads = options.num_threads;
   problem_options.remove_outliers = options.remove_outliers;
-  return RunBundleAdjustment(map, camera, T_b_c, problem_options, [](const map::Map& m) {
+  return RunBundleAdjustment(map, camera, T_b_c, problem_options, [&](const map::Map& m) {
     std::vector<map::KeyframeId> keyframes;
     for (const auto& [id, kf] : m.keyframes()) {
       if (!kf->bad) keyframes.push_back(id);
@@ -20,7 +20,9 @@ BAStats GlobalBundleAdjustment(map::Map& map, const camera::Equirectangular& cam
     for (const auto& [id, lm] : m.landmarks()) {
       if (!lm->bad) landmarks.push_back(id);
     }
-    return GatherBAProblem(m, keyframes, landmarks);
+    BAProblem problem = GatherBAProblem(m, keyframes, landmarks);
+    SetRollingShutterMotion(m, camera.height(), options.line_delay_s, &problem);
+    return problem;
   });
 }
 

@@ -20,6 +20,9 @@ struct GlobalBAOptions {
   double chi2_threshold = 5.991;          ///< 2 dof 95 %
   int num_threads = 1;                    ///< 1: bit-for-bit reproducible
   bool remove_outliers = true;
+  /// Rolling shutter: the camera's line delay (s); > 0 predicts each observation with the pose
+  /// at its row's time from its keyframe's motion (SetRollingShutterMotion), as local BA does.
+  double line_delay_s = 0.0;
 };
 
 /// All non-bad keyframes and landmarks, the map's first keyframe fixed (the gauge; for a

@@ -60,7 +60,9 @@ System::System(const io::CameraConfig& camera, const io::ImuConfig& imu,
     inertial_tracker_ = std::make_unique<InertialTracker>(imu_noise_, &imu_buffer_);
     ViInitializerOptions init = options_.inertial.init;
     init.solver.gravity_magnitude = imu.noise.gravity_magnitude;
-    vi_initializer_ = std::make_unique<ViInitializer>(init, T_b_c_, T_b_c_full_);
+    vi_initializer_ = std::make_unique<ViInitializer>(
+        init, T_b_c_, T_b_c_full_,
+        options_.inertial.rolling_shutter_correction ? line_delay_s : 0.0);
     tracking_->EnableInertial(inertial_tracker_.get(), options_.inertial, g_w_, line_delay_s);
     local_mapping_->EnableInertial(options_.inertial, g_w_, line_delay_s);
   }

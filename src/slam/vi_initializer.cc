@@ -28,8 +28,8 @@ void ViInitializerOptions::Check() const {
 }
 
 ViInitializer::ViInitializer(const ViInitializerOptions& options, const core::SE3& T_b_c_visual,
-                             const core::SE3& T_b_c)
-    : options_(options), T_b_c_visual_(T_b_c_visual), T_b_c_(T_b_c) {
+                             const core::SE3& T_b_c, double line_delay_s)
+    : options_(options), T_b_c_visual_(T_b_c_visual), T_b_c_(T_b_c), line_delay_s_(line_delay_s) {
   options_.Check();
 }
 
@@ -160,6 +160,7 @@ bool ViInitializer::PrepareRefinement(map::Map& map, const camera::Equirectangul
   optimize::GlobalBAOptions visual;
   visual.residual = residual;
   visual.max_iterations = options_.refine_visual_ba_iterations;
+  visual.line_delay_s = line_delay_s_;
   optimize::GlobalBundleAdjustment(map, camera, T_b_c_, visual);
   return true;
 }
@@ -174,6 +175,7 @@ optimize::BAStats ViInitializer::FullBundleAdjustment(map::Map& map,
   ba.window = options_.full_ba_window;
   ba.max_iterations = options_.full_ba_iterations;
   ba.estimate_gravity = options_.full_ba_gravity;
+  ba.line_delay_s = line_delay_s_;
   map::KeyframeId newest;
   {
     std::shared_lock lock(map.mutex());

@@ -70,8 +70,9 @@ class ViInitializer {
   /// T_b_c_visual: the mount the monocular map was built with (its rotation, no lever arm);
   /// T_b_c: the true mount. The first initialisation moves the body origin from one to the
   /// other.
+  /// line_delay_s: the rolling shutter's, for the BAs it runs (0: global shutter).
   ViInitializer(const ViInitializerOptions& options, const core::SE3& T_b_c_visual,
-                const core::SE3& T_b_c);
+                const core::SE3& T_b_c, double line_delay_s = 0.0);
 
   /// Whether Solve would attempt anything now: no initialisation yet and the map spans the
   /// solver's minimum keyframes and duration, or a refinement's time has come. Takes the
@@ -117,6 +118,7 @@ class ViInitializer {
 
   ViInitializerOptions options_;
   core::SE3 T_b_c_visual_, T_b_c_;
+  double line_delay_s_ = 0.0;
   bool metric_ = false;
   bool initialized_ = false;
   std::size_t refinements_done_ = 0;
