@@ -94,6 +94,7 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     max_gravity_sigma_rad: 0.02
     refine_after_s: [5.0, 15.0]     # re-estimate scale and gravity after this much map
     refine_visual_ba_iterations: 20  # visual-only global BA before each re-estimate
+    refine_min_sigma_ratio: 0.7     # applied only if its scale sigma beats the one in force
     full_ba_window: 200             # keyframes in the VI BA after each (re)initialisation
     full_ba_iterations: 15
     full_ba_gravity: true           # that BA re-estimates the gravity direction with the map
@@ -102,6 +103,7 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     max_fixed_keyframes: 200        # covisible keyframes held fixed
     max_iterations: 10
     chi2_threshold: 5.991
+    stops_on_new_keyframe: false    # a new keyframe does not cut the VI BA short (threaded)
   pose:                             # visual-inertial pose optimisation of every frame
     rounds: 4
     iterations_per_round: 10

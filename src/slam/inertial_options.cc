@@ -40,6 +40,7 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
     init.GetInRange("full_ba_window", &o->init.full_ba_window, 2, 100000);
     init.GetInRange("full_ba_iterations", &o->init.full_ba_iterations, 1, 1000);
     init.Get("full_ba_gravity", &o->init.full_ba_gravity);
+    init.GetInRange("refine_min_sigma_ratio", &o->init.refine_min_sigma_ratio, 1e-3, 100.0);
     init.GetInRange("refine_visual_ba_iterations", &o->init.refine_visual_ba_iterations, 0, 1000);
     init.GetInRange("confirm_max_scale_sigma", &o->init.confirm_max_scale_sigma, 1e-6, 10.0);
     init.Finish();
@@ -50,6 +51,7 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
     ba.GetInRange("max_fixed_keyframes", &o->ba.max_fixed_keyframes, 0, 100000);
     ba.GetInRange("max_iterations", &o->ba.max_iterations, 1, 1000);
     ba.GetInRange("chi2_threshold", &o->ba.chi2_threshold, 0.1, kInf);
+    ba.Get("stops_on_new_keyframe", &o->ba_stops_on_new_keyframe);
     ba.Finish();
   }
   {

@@ -14,6 +14,11 @@ struct InertialOptions {
   ViInitializerOptions init;
   /// The VI local BA that replaces the visual one once the IMU is initialised.
   optimize::ViLocalBAOptions ba;
+  /// Whether a keyframe arriving during the VI local BA stops it (the visual BA always may).
+  /// Off: measured on the 20 s loop, threaded, 3 runs each, SE3 ATE 0.107 / 0.167 / 0.166 m
+  /// against 0.270 / 0.131 / 0.252 m with the stop (an unconverged window leaves the newest
+  /// keyframe's velocity, which tracking predicts from, half-way).
+  bool ba_stops_on_new_keyframe = false;
   /// The visual-inertial pose optimisation of every frame once the IMU is initialised.
   optimize::PoseInertialOptions pose;
   /// Predict every observation with the pose at its row's time where cam0 is rolling-shutter.

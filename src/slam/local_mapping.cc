@@ -82,7 +82,7 @@ void LocalMapping::ProcessKeyframe(map::KeyframeId keyframe, std::atomic<bool>* 
       if (imu_ready) {
         optimize::ViLocalBAOptions ba = inertial_->ba;
         ba.residual = options_.ba.residual;
-        ba.abort = abort;
+        ba.abort = inertial_->ba_stops_on_new_keyframe ? abort : nullptr;
         ba.line_delay_s = line_delay_s_;
         stats_.ba = optimize::ViLocalBundleAdjustment(*map_, keyframe, camera_, T_b_c_, g_w_, ba);
         ReintegrateMovedBiases(keyframe);

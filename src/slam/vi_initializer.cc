@@ -21,6 +21,9 @@ void ViInitializerOptions::Check() const {
   if (refine_visual_ba_iterations < 0) {
     throw std::invalid_argument("inertial.init.refine_visual_ba_iterations must be >= 0");
   }
+  if (!(refine_min_sigma_ratio > 0)) {
+    throw std::invalid_argument("inertial.init.refine_min_sigma_ratio must be positive");
+  }
   if (full_ba_window < 2) throw std::invalid_argument("inertial.full_ba_window must be >= 2");
   if (full_ba_iterations < 1) {
     throw std::invalid_argument("inertial.full_ba_iterations must be >= 1");
@@ -35,6 +38,7 @@ ViInitializer::ViInitializer(const ViInitializerOptions& options, const core::SE
 
 void ViInitializer::Reset() {
   metric_ = false;
+  sigma_in_force_ = 0.0;
   initialized_ = false;
   refinements_done_ = 0;
   attempts_ = 0;
@@ -124,6 +128,10 @@ std::optional<MapTransform> ViInitializer::Solve(const map::Map& map) {
   }
   last_ = transform.result;
   if (!transform.result.success) return std::nullopt;
+  if (initialized_ &&
+      transform.result.scale_sigma > options_.refine_min_sigma_ratio * sigma_in_force_) {
+    return std::nullopt;  // not better determined than the estimate in force
+  }
   transform.R_new_old = transform.result.R_wg.Inverse();
   transform.scale = transform.result.scale;
   return transform;
@@ -150,6 +158,7 @@ void ViInitializer::Apply(const MapTransform& transform, map::Map* map) {
   }
   if (transform.first) map->TransformBodyFrames(transform.T_old_new_body);
   metric_ = true;
+  sigma_in_force_ = transform.result.scale_sigma;
   if (transform.confirms) initialized_ = true;
   map->set_imu_initialized(initialized_);
 }

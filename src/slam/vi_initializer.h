@@ -33,6 +33,10 @@ struct ViInitializerOptions {
   /// inertial-only estimate on their poses only confirms them; the visual optimum restores
   /// the poses the estimate needs (the refinement is then solved afresh, like the first).
   int refine_visual_ba_iterations = 20;
+  /// A refinement is applied only when its scale sigma is at most this fraction of the sigma
+  /// of the estimate in force: one solved right after the confirmation, on nearly the same
+  /// keyframes, would only add its own noise (measured: -2 % of scale at 5 s, threaded runs).
+  double refine_min_sigma_ratio = 0.7;
   /// Keyframes in the full VI BA that follows an initialisation or a refinement.
   int full_ba_window = 200;
   int full_ba_iterations = 15;
@@ -119,6 +123,7 @@ class ViInitializer {
   ViInitializerOptions options_;
   core::SE3 T_b_c_visual_, T_b_c_;
   double line_delay_s_ = 0.0;
+  double sigma_in_force_ = 0.0;  ///< scale sigma of the last applied estimate
   bool metric_ = false;
   bool initialized_ = false;
   std::size_t refinements_done_ = 0;

@@ -1,8 +1,9 @@
-// The visual-inertial pipeline on a short simulated flight: the IMU initialises within the
-// issue's 3 s, every frame after the visual start is tracked, and the trajectory comes out in
-// metres and gravity-aligned. The bounds are those of the current pipeline, whose metric scale
-// still drifts (docs/BENCHMARKS.md, "Visual-inertial"); they guard against regressions, the
-// issue's aims (0.1 % ATE, 0.5 % scale) are far below them.
+// The visual-inertial pipeline on a short simulated flight: the map turns metric within the
+// issue's 3 s and visual-inertial right after, every frame after the visual start is tracked,
+// and the trajectory comes out in metres and gravity-aligned. Measured at the time of writing:
+// SE3 ATE 0.082 m over 29.8 m (0.28 %), sim3 scale 0.988; the bounds leave room for the
+// platform's floating-point differences, the aims (0.1 % ATE, 0.5 % scale) are tested
+// on longer flights in docs/BENCHMARKS.md.
 
 #include <gtest/gtest.h>
 
@@ -56,6 +57,8 @@ TEST_F(SystemViE2E, InitialisesTheImuAndEstimatesAMetricGravityAlignedTrajectory
   EXPECT_GE(stats.tracked, stats.frames - 15);
   ASSERT_TRUE(stats.imu_initialized);
   EXPECT_LE(stats.imu_init_time_s, 3.0);
+  EXPECT_GE(stats.imu_confirm_time_s, stats.imu_init_time_s);
+  EXPECT_LE(stats.imu_confirm_scale_sigma, options.inertial.init.confirm_max_scale_sigma);
 
   std::vector<io::StampedPose> gt;
   for (const io::GroundTruthState& s : reader.ground_truth()) gt.push_back({s.t_ns, s.T_w_b});
@@ -69,10 +72,10 @@ TEST_F(SystemViE2E, InitialisesTheImuAndEstimatesAMetricGravityAlignedTrajectory
             << " m over " << metric.gt_length_m << " m, sim3 scale " << scaled.scale << "\n";
   RecordProperty("se3_ate_rmse_m", std::to_string(metric.ate.rmse));
   RecordProperty("sim3_scale", std::to_string(scaled.scale));
-  // Metric: the Sim3 alignment needs no large scale (a monocular map's is ~1/100 here).
-  EXPECT_GT(scaled.scale, 0.75);
-  EXPECT_LT(scaled.scale, 1.33);
-  EXPECT_LT(metric.ate.rmse, 0.05 * metric.gt_length_m);
+  // Metric: the Sim3 alignment needs almost no scale (a monocular map's is ~1/50 here).
+  EXPECT_GT(scaled.scale, 0.95);
+  EXPECT_LT(scaled.scale, 1.05);
+  EXPECT_LT(metric.ate.rmse, 0.01 * metric.gt_length_m);
 
   // Gravity-aligned: the estimated world's z is up. Over the flight the body's z axis stays
   // within a few degrees of the true one after a yaw-only alignment; compare its tilt.
