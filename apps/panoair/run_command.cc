@@ -2,6 +2,7 @@
 // keyframes.txt (TUM, body frame in world) and stats.json (counts, per-module timings).
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -106,6 +107,11 @@ void RunSlam(const RunArgs& args) {
   j["keyframes"] = keyframes.size();
   j["landmarks"] = system.num_landmarks();
   j["wall_s"] = wall_s;
+  // Peak resident memory of the whole process (Linux reports ru_maxrss in KiB).
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) == 0) {
+    j["peak_memory_mib"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  }
   j["fps"] = st.frames / std::max(wall_s, 1e-9);
   j["time_ms"]["extraction"] = TimingJson(st.extraction_ms);
   j["time_ms"]["tracking"] = TimingJson(st.tracking_ms);
