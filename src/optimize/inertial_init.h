@@ -177,7 +177,9 @@ InertialInitResult InitializeInertial(std::span<const InertialInitKeyframe> keyf
 /// options): the keyframes are in the gravity-aligned metric world, v_w their velocities, and
 /// the solver starts from s = 1, R_wg = identity and `bias`. The result is applied as for
 /// InitializeInertial; it returns s ~ 1 and R_wg ~ identity (tilt only: the chart about the
-/// identity has no yaw).
+/// identity has no yaw). slam::ViInitializer does not use it: after VI BAs the velocities
+/// belong to a map bent to the current scale, so it solves InitializeInertial afresh on the
+/// visual optimum instead (docs/BENCHMARKS.md, session 3).
 InertialInitResult RefineInertial(std::span<const InertialInitKeyframe> keyframes,
                                   const imu::ImuBias& bias,
                                   const InertialInitOptions& options = {});

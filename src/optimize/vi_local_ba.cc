@@ -57,7 +57,7 @@ ViBAProblem GatherViBAProblem(const map::Map& map, map::KeyframeId current,
     }
     chain.push_back(previous);
   }
-  bool chain_start = false;  // the oldest state's velocity and biases free
+  bool oldest_state_free = false;  // the oldest keyframe's velocity and biases
   if (fixed == map::kNoId) {
     // The chain reached its start: its oldest keyframe holds the gauge (4 dof are unobservable
     // with an IMU: position and yaw; its pose fixes 6, the extra 2 are the tilt, which
@@ -67,7 +67,7 @@ ViBAProblem GatherViBAProblem(const map::Map& map, map::KeyframeId current,
     if (chain.size() < 2) return problem;
     fixed = chain.back();
     chain.pop_back();
-    chain_start = options.estimate_gravity;
+    oldest_state_free = options.estimate_gravity;
   }
   std::reverse(chain.begin(), chain.end());  // oldest first
 
@@ -115,7 +115,7 @@ ViBAProblem GatherViBAProblem(const map::Map& map, map::KeyframeId current,
     const map::KeyframeInertial& inertial = *map.keyframe(states[k])->inertial;
     ViBAProblem::State state;
     state.pose = pose_index.at(states[k]);
-    state.fixed = k == 0 && !chain_start;
+    state.fixed = k == 0 && !oldest_state_free;
     ToArray(inertial.v_w, &state.v_w);
     ToArray(inertial.bias.gyro, &state.bg);
     ToArray(inertial.bias.accel, &state.ba);
