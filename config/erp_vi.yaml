@@ -82,6 +82,10 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
   max_keyframe_gap_s: 0.5           # a keyframe at least this often; culling keeps gaps below
   keyframe_interval_before_init_s: 0.2  # dense keyframes until the IMU is initialised
   reintegrate_bias_change: 0.02     # rad/s or m/s^2: reintegrate a preintegration beyond it
+  visual_noise_px: 0.5              # keypoint noise (level-0 px, equator) weighing the visual
+                                    # residuals against the IMU in VI BA and VI tracking; the
+                                    # local BA's residuals measure 0.37-0.40 px here (60 s
+                                    # flights, SE3 ATE: 1.0 -> 0.5 px, docs/BENCHMARKS.md)
   init:                             # inertial-only MAP estimate of scale, gravity, biases
     min_keyframes: 10               # ORB-SLAM3: 10 keyframes over 2 s (monocular)
     min_duration_s: 2.0
@@ -92,9 +96,12 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     max_scale_sigma: 0.05           # relative: the map turns metric (provisionally) below it
     confirm_max_scale_sigma: 0.02   # re-solved per keyframe; the VI phase starts below it
     max_gravity_sigma_rad: 0.02
-    refine_after_s: [5.0, 15.0]     # re-estimate scale and gravity after this much map
+    # Re-estimate scale and gravity after this much map (ORB-SLAM3: 5 and 15 s, then a scale
+    # refinement every 10 s up to 75 s). The local VI BA cannot move the scale of a map held
+    # by its fixed keyframes; each of these does (60 s loop SE3 ATE 0.67 m with [5, 15]).
+    refine_after_s: [5.0, 15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0]
     refine_visual_ba_iterations: 20  # visual-only global BA before each re-estimate
-    refine_min_sigma_ratio: 0.7     # applied only if its scale sigma beats the one in force
+    refine_min_sigma_ratio: 0.9     # applied only if its scale sigma beats the one in force
     full_ba_window: 200             # keyframes in the VI BA after each (re)initialisation
     full_ba_iterations: 15
     full_ba_gravity: true           # that BA re-estimates the gravity direction with the map

@@ -42,6 +42,11 @@ struct BAProblemOptions {
   double chi2_threshold = 5.991;
   int num_threads = 1;
   bool remove_outliers = true;
+  /// Multiplies the information of every reprojection residual (ceres::ScaledLoss); the
+  /// Huber and chi-square tests stay on the sigma-weighted residual. A visual-only BA is
+  /// unchanged by it; next to inertial residuals it says how many pixels a level-0 keypoint
+  /// at the equator is really off: 1 / noise_px^2 (ViLocalBAOptions::visual_noise_px).
+  double visual_weight = 1.0;
   /// Unset: ChooseLinearSolver picks by problem size. Set: forced (benchmarks compare).
   std::optional<ceres::LinearSolverType> linear_solver;
   /// Optional: the solve stops at the next iteration once *abort is true (the iterate reached

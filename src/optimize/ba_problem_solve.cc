@@ -55,6 +55,10 @@ void SolveBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
   // One manifold and one loss shared by all blocks; they outlive the ceres::Problem.
   PoseManifold manifold;
   ceres::HuberLoss huber(options.huber_delta);
+  ceres::ScaledLoss weighted_huber(&huber, options.visual_weight, ceres::DO_NOT_TAKE_OWNERSHIP);
+  ceres::LossFunction* loss = options.visual_weight == 1.0
+                                  ? static_cast<ceres::LossFunction*>(&huber)
+                                  : static_cast<ceres::LossFunction*>(&weighted_huber);
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -81,7 +85,7 @@ void SolveBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
     if (!std::isfinite(initial_chi2[i])) continue;
     const BAProblem::Edge& edge = problem->edges[i];
     residual_ids[i] = ceres_problem.AddResidualBlock(
-        new ReprojectionCost(&camera, T_b_c, edge.obs, options.residual), &huber,
+        new ReprojectionCost(&camera, T_b_c, edge.obs, options.residual), loss,
         problem->poses[edge.pose].block.data(), problem->points[edge.point].p_w.data());
     ++stats->residuals;
   }

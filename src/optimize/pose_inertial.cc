@@ -83,6 +83,9 @@ PoseInertialResult OptimizePoseInertial(
   StateBlocks frame(initial);
   PoseManifold manifold;
   ceres::HuberLoss huber(std::sqrt(options.chi2_threshold));
+  const double visual_weight = 1.0 / (options.visual_noise_px * options.visual_noise_px);
+  ceres::ScaledLoss weighted_huber(&huber, visual_weight, ceres::DO_NOT_TAKE_OWNERSHIP);
+  ceres::ScaledLoss weighted(nullptr, visual_weight, ceres::DO_NOT_TAKE_OWNERSHIP);
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::DENSE_QR;
   solver_options.num_threads = 1;
@@ -115,7 +118,7 @@ PoseInertialResult OptimizePoseInertial(
       if (!active[k]) continue;
       problem.AddResidualBlock(new PoseOnlyReprojectionCost(&camera, T_b_c, observations[k].obs,
                                                             options.residual, observations[k].p_w),
-                               use_huber ? &huber : nullptr, frame.pose.data());
+                               use_huber ? &weighted_huber : &weighted, frame.pose.data());
     }
     const StateBlocks before = frame;
     ceres::Solver::Summary summary;

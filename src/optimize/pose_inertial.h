@@ -35,6 +35,8 @@ struct PoseInertialOptions {
   int iterations_per_round = 10;
   double chi2_threshold = 5.991;  ///< 2 dof 95 %, on sigma-weighted pixels
   bool use_huber = true;
+  /// As ViLocalBAOptions::visual_noise_px: weighs the observations against the IMU.
+  double visual_noise_px = 1.0;
 };
 
 /// The optimised state of the frame and the classification of its observations.

@@ -23,6 +23,7 @@ BAProblemOptions VisualOptions(const ViLocalBAOptions& options) {
   visual.chi2_threshold = options.chi2_threshold;
   visual.num_threads = options.num_threads;
   visual.remove_outliers = options.remove_outliers;
+  visual.visual_weight = 1.0 / (options.visual_noise_px * options.visual_noise_px);
   visual.linear_solver = options.linear_solver;
   visual.abort = options.abort;
   return visual;

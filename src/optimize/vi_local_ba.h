@@ -32,7 +32,11 @@ struct ViLocalBAOptions {
   int max_iterations = 10;
   double huber_delta = std::sqrt(5.991);  ///< sigma-weighted pixels, visual residuals only
   double chi2_threshold = 5.991;          ///< 2 dof 95 %: observations above are removed
-  int num_threads = 1;                    ///< 1: bit-for-bit reproducible
+  /// Standard deviation (level-0 pixels at the equator) of a keypoint's position, which
+  /// weighs the visual residuals against the inertial ones (information sigma^2 / noise^2).
+  /// The Huber and chi-square tests above are unaffected: they stay on sigma-weighted pixels.
+  double visual_noise_px = 1.0;
+  int num_threads = 1;  ///< 1: bit-for-bit reproducible
   bool remove_outliers = true;
   /// Rolling shutter: the camera's line delay (s); > 0 predicts each observation with the pose
   /// at its row's time from its keyframe's motion (SetRollingShutterMotion).

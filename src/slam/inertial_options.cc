@@ -24,6 +24,7 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
   node.GetInRange("keyframe_interval_before_init_s", &o->keyframe_interval_before_init_s, 0.01,
                   10.0);
   node.GetInRange("reintegrate_bias_change", &o->reintegrate_bias_change, 1e-6, 10.0);
+  node.GetInRange("visual_noise_px", &o->visual_noise_px, 0.01, 100.0);
   {
     core::ConfigNode init = node.Child("init");
     optimize::InertialInitOptions& s = o->init.solver;

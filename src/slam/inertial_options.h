@@ -36,6 +36,13 @@ struct InertialOptions {
   /// A keyframe whose bias estimate moved more than this (rad/s or m/s^2, the larger) from its
   /// preintegration's linearisation bias has that preintegration reintegrated.
   double reintegrate_bias_change = 0.02;
+  /// How far (level-0 pixels at the equator) a keypoint really is from the projection of its
+  /// landmark: it weighs the visual residuals against the IMU's in the VI local BA, the full VI
+  /// BA and the VI pose optimisation (information sigma^2 / noise^2; the Huber and chi-square
+  /// tests stay on sigma-weighted pixels); it overrides the visual_noise_px of ba, pose and
+  /// init. A visual-only optimisation does not depend on it. The local BA's final residuals
+  /// measure 0.37-0.40 px on the simulator's flights (docs/BENCHMARKS.md).
+  double visual_noise_px = 0.5;
   void Check() const;
 };
 

@@ -81,6 +81,7 @@ void LocalMapping::ProcessKeyframe(map::KeyframeId keyframe, std::atomic<bool>* 
       // Both take the map's lock themselves.
       if (imu_ready) {
         optimize::ViLocalBAOptions ba = inertial_->ba;
+        ba.visual_noise_px = inertial_->visual_noise_px;
         ba.residual = options_.ba.residual;
         ba.abort = inertial_->ba_stops_on_new_keyframe ? abort : nullptr;
         ba.line_delay_s = line_delay_s_;

@@ -60,6 +60,7 @@ System::System(const io::CameraConfig& camera, const io::ImuConfig& imu,
     inertial_tracker_ = std::make_unique<InertialTracker>(imu_noise_, &imu_buffer_);
     ViInitializerOptions init = options_.inertial.init;
     init.solver.gravity_magnitude = imu.noise.gravity_magnitude;
+    init.visual_noise_px = options_.inertial.visual_noise_px;
     vi_initializer_ = std::make_unique<ViInitializer>(
         init, T_b_c_, T_b_c_full_,
         options_.inertial.rolling_shutter_correction ? line_delay_s : 0.0);

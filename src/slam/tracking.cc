@@ -89,6 +89,7 @@ void Tracking::EnableInertial(InertialTracker* inertial, const InertialOptions& 
                               const Eigen::Vector3d& g_w, double line_delay_s) {
   inertial_ = inertial;
   inertial_options_ = options;
+  inertial_options_.pose.visual_noise_px = options.visual_noise_px;
   g_w_ = g_w;
   line_delay_s_ = options.rolling_shutter_correction ? line_delay_s : 0.0;
 }

@@ -184,6 +184,7 @@ optimize::BAStats ViInitializer::FullBundleAdjustment(map::Map& map,
   ba.window = options_.full_ba_window;
   ba.max_iterations = options_.full_ba_iterations;
   ba.estimate_gravity = options_.full_ba_gravity;
+  ba.visual_noise_px = options_.visual_noise_px;
   ba.line_delay_s = line_delay_s_;
   map::KeyframeId newest;
   {

@@ -17,7 +17,13 @@ namespace panoair::slam {
 /// succeeds; then refinements with the VI BA between them, after refine_after_s seconds of map.
 struct ViInitializerOptions {
   /// The inertial-only estimate; its max_scale_sigma gates the provisional metric map.
-  optimize::InertialInitOptions solver;
+  /// The keyframe positions of a young visual map are 1-4 cm off (measured on short_loop):
+  /// the solver's 2 mm default would make it overconfident (scale 0.86 there).
+  optimize::InertialInitOptions solver = [] {
+    optimize::InertialInitOptions o;
+    o.visual_position_sigma_m = 0.01;
+    return o;
+  }();
   /// The estimate is re-solved on every new keyframe while the map is only provisionally
   /// metric; the visual-inertial phase (VI BA, VI tracking) starts once the estimate's scale
   /// sigma is at most this. Before that the map stays a visual map moved into the metric,
@@ -26,8 +32,10 @@ struct ViInitializerOptions {
   /// refinement sees the error again (measured on short_loop, docs/BENCHMARKS.md).
   double confirm_max_scale_sigma = 0.02;
   /// Refinements of scale, gravity and biases this long after the first keyframe (ORB-SLAM3:
-  /// 5 s and 15 s). Ascending.
-  std::vector<double> refine_after_s = {5.0, 15.0};
+  /// 5 s and 15 s, then scale refinements every 10 s up to 75 s). Ascending. The VI local BA
+  /// cannot change the scale of a map its fixed keyframes hold; these can (60 s loop, SE3
+  /// ATE 0.67 m with {5, 15} only, docs/BENCHMARKS.md).
+  std::vector<double> refine_after_s = {5.0, 15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0};
   /// Iterations of the visual-only global BA that precedes each refinement (0: none). The VI
   /// BAs bend the map to agree with the IMU at the current scale and gravity, so an
   /// inertial-only estimate on their poses only confirms them; the visual optimum restores
@@ -35,14 +43,17 @@ struct ViInitializerOptions {
   int refine_visual_ba_iterations = 20;
   /// A refinement is applied only when its scale sigma is at most this fraction of the sigma
   /// of the estimate in force: one solved right after the confirmation, on nearly the same
-  /// keyframes, would only add its own noise (measured: -2 % of scale at 5 s, threaded runs).
-  double refine_min_sigma_ratio = 0.7;
+  /// keyframes, would only add its own noise (measured: -2 % of scale at 5 s, threaded runs;
+  /// 0.7 applied 4 of the 5 refinements of the 60 s loop, 0.9 all 5: SE3 ATE 0.088 -> 0.082 m).
+  double refine_min_sigma_ratio = 0.9;
   /// Keyframes in the full VI BA that follows an initialisation or a refinement.
   int full_ba_window = 200;
   int full_ba_iterations = 15;
   /// The full VI BA estimates the gravity direction with the map (see
   /// optimize::ViLocalBAOptions::estimate_gravity).
   bool full_ba_gravity = true;
+  /// System sets it from InertialOptions::visual_noise_px: the full VI BA's visual weight.
+  double visual_noise_px = 1.0;
   void Check() const;
 };
 

@@ -129,6 +129,32 @@ TEST_F(PoseInertialTest, FewObservationsStillConstrainThePose) {
   EXPECT_LT(TranslationError(inertial.state.T_w_b, truth.T_w_b), 1e-3);
 }
 
+// The reference's velocity is 1 m/s off, so the IMU predicts the frame 5 cm from where its
+// exact observations put it: visual_noise_px decides which of the two wins. 50 ms of IMU
+// place the frame to ~4 um (sigma_a t^1.5 / sqrt(3)); 20 points 3-10 m away, to ~5 mm per
+// pixel of noise: the observations win only when trusted to ~1e-4 px.
+TEST_F(PoseInertialTest, VisualNoiseWeighsTheObservationsAgainstTheImu) {
+  const InertialState truth = TrueState(kTj);
+  InertialState reference = TrueState(kTi);
+  reference.v_w += Eigen::Vector3d(1.0, 0.0, 0.0);
+  const std::vector<PoseObservation> observations = Observations(20, 0.0, 11);
+  const auto error_with = [&](double noise_px) {
+    PoseInertialOptions options;
+    options.visual_noise_px = noise_px;
+    const PoseInertialResult result = OptimizePoseInertial(
+        camera_, T_b_c_, kGravityW, reference, preintegrated_, truth, observations, options);
+    EXPECT_TRUE(result.converged);
+    return TranslationError(result.state.T_w_b, truth.T_w_b);
+  };
+  const double trusted = error_with(1e-5), balanced = error_with(1e-3), doubted = error_with(1.0);
+  RecordProperty("errors_m", std::to_string(trusted) + " " + std::to_string(balanced) + " " +
+                                 std::to_string(doubted));
+  EXPECT_LT(trusted, 1e-3);
+  EXPECT_LT(trusted, balanced);
+  EXPECT_LT(balanced, doubted);
+  EXPECT_GT(doubted, 0.04);  // the IMU prediction: 1 m/s x 0.05 s
+}
+
 TEST_F(PoseInertialTest, FlagsAnOutlier) {
   const InertialState truth = TrueState(kTj);
   std::vector<PoseObservation> observations = Observations(60, 0.5, 11);

@@ -203,6 +203,27 @@ TEST_F(ViLocalBATest, RecoversStatesWithPixelNoise) {
   EXPECT_LT(after.point_m, 0.3 * before.point_m);
 }
 
+// The scene's IMU is exact and its pixels carry 2 px of noise: the less the visual residuals
+// are trusted (visual_noise_px), the closer the window comes to the truth the IMU knows.
+TEST_F(ViLocalBATest, VisualNoiseWeighsThePixelsAgainstTheImu) {
+  SceneOptions noisy;
+  noisy.noise_px = 2.0;
+  const auto position_error_with = [&](double visual_noise_px) {
+    ViScene vi = Make(noisy);
+    const std::vector<map::KeyframeId> window = Window(vi);
+    const std::vector<map::LandmarkId> landmarks = Perturb(vi, window, 7);
+    ViLocalBAOptions options;
+    options.visual_noise_px = visual_noise_px;
+    options.remove_outliers = false;  // the same observations at every weight
+    ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, options);
+    return ErrorsOf(vi, window, landmarks).position_m;
+  };
+  const double trusted = position_error_with(0.1), doubted = position_error_with(10.0);
+  RecordProperty("trusted_position_m", std::to_string(trusted));
+  RecordProperty("doubted_position_m", std::to_string(doubted));
+  EXPECT_LT(doubted, 0.5 * trusted);
+}
+
 TEST_F(ViLocalBATest, RemovesOutliers) {
   SceneOptions scene_options;
   scene_options.outlier_ratio = 0.03;
