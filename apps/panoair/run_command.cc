@@ -122,6 +122,12 @@ void RunSlam(const RunArgs& args) {
   j["local_ba_aborted"] = st.ba_aborted;
   // Per keyframe processed by local mapping (on its own thread unless sequential).
   j["time_ms"]["local_mapping_per_keyframe"] = TimingJson(st.mapping_ms);
+  j["time_ms"]["local_mapping_parts"] = {{"triangulation", TimingJson(st.triangulation_ms)},
+                                         {"fusion", TimingJson(st.fusion_ms)},
+                                         {"local_ba", TimingJson(st.local_ba_ms)},
+                                         {"culling", TimingJson(st.culling_ms)}};
+  // IMU initialisation attempts and refinements (tracking thread, mapping drained).
+  if (options.inertial.enabled) j["time_ms"]["imu_update"] = TimingJson(st.imu_update_ms);
   j["stride"] = args.stride;
   j["sensor"] = options.inertial.enabled ? "visual-inertial" : "monocular";
   if (options.inertial.enabled) {

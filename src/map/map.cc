@@ -33,6 +33,8 @@ LandmarkId Map::AddLandmark(const Eigen::Vector3d& p_w, KeyframeId keyframe, Fea
   lm->type = kf->features.sets[ref.set].type;
   lm->reference_keyframe = keyframe;
   lm->first_keyframe = keyframe;
+  if (landmark_index_.size() <= id) landmark_index_.resize(id + 1, nullptr);
+  landmark_index_[id] = lm.get();
   landmarks_.emplace(id, std::move(lm));
   AddObservation(id, keyframe, ref);
   UpdateLandmarkAppearance(id);
@@ -83,6 +85,7 @@ void Map::EraseLandmark(LandmarkId landmark) {
       }
     }
   }
+  landmark_index_[landmark] = nullptr;
   landmarks_.erase(it);
 }
 
@@ -105,6 +108,7 @@ void Map::ReplaceLandmark(LandmarkId from, LandmarkId into) {
   dst->visible_count += src->visible_count;
   dst->found_count += src->found_count;
   src->observations.clear();
+  landmark_index_[from] = nullptr;
   landmarks_.erase(from);
   UpdateLandmarkAppearance(into);
 }
@@ -179,6 +183,7 @@ void Map::RelinkInertialChain(const Keyframe& erased) {
 void Map::Clear() {
   keyframes_.clear();
   landmarks_.clear();
+  landmark_index_.clear();
   erased_.clear();
   first_keyframe_ = kNoId;
   last_keyframe_ = kNoId;
@@ -345,12 +350,10 @@ Keyframe* Map::mutable_keyframe(KeyframeId id) {
   return it == keyframes_.end() ? nullptr : it->second.get();
 }
 const Landmark* Map::landmark(LandmarkId id) const {
-  auto it = landmarks_.find(id);
-  return it == landmarks_.end() ? nullptr : it->second.get();
+  return id < landmark_index_.size() ? landmark_index_[id] : nullptr;
 }
 Landmark* Map::mutable_landmark(LandmarkId id) {
-  auto it = landmarks_.find(id);
-  return it == landmarks_.end() ? nullptr : it->second.get();
+  return id < landmark_index_.size() ? landmark_index_[id] : nullptr;
 }
 
 std::vector<LandmarkId> Map::LandmarksOf(KeyframeId keyframe, int min_observations) const {

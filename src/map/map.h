@@ -120,6 +120,10 @@ class Map {
   mutable std::shared_mutex mutex_;
   std::map<KeyframeId, std::unique_ptr<Keyframe>> keyframes_;
   std::map<LandmarkId, std::unique_ptr<Landmark>> landmarks_;
+  /// landmark_index_[id]: the landmark of landmarks_ with that id, null once erased. Ids are
+  /// dense (next_landmark_id_), so this turns the tree search of the hottest lookup of
+  /// tracking and mapping into an array access (6.5 % of a VI run's CPU, perf).
+  std::vector<Landmark*> landmark_index_;
   /// Erased keyframe -> (its parent then, T_parent_erased).
   std::map<KeyframeId, std::pair<KeyframeId, core::SE3>> erased_;
   KeyframeId next_keyframe_id_ = 0;

@@ -80,6 +80,11 @@ void System::UpdateInertial() {
   if (stats_.keyframes_inserted == keyframes_at_last_attempt_) return;
   keyframes_at_last_attempt_ = stats_.keyframes_inserted;
   if (!vi_initializer_->Due(*map_)) return;
+  struct RecordOnExit {  // every return below ends one timed update
+    std::vector<double>* ms;
+    std::chrono::steady_clock::time_point start;
+    ~RecordOnExit() { ms->push_back(MsSince(start)); }
+  } record{&stats_.imu_update_ms, std::chrono::steady_clock::now()};
   // The map changes frame: nothing may be mid-way through it. Between two frames tracking
   // holds nothing; local mapping finishes its queue first.
   mapping_stage_->Drain();
@@ -176,8 +181,16 @@ SystemStats System::stats() const {
   SystemStats stats = stats_;
   const std::vector<LocalMappingStats> history = mapping_stage_->history();
   stats.mapping_ms.clear();
+  stats.triangulation_ms.clear();
+  stats.fusion_ms.clear();
+  stats.local_ba_ms.clear();
+  stats.culling_ms.clear();
   for (const LocalMappingStats& h : history) {
     stats.mapping_ms.push_back(h.total_ms);
+    stats.triangulation_ms.push_back(h.triangulation_ms);
+    stats.fusion_ms.push_back(h.fusion_ms);
+    stats.local_ba_ms.push_back(h.ba_ms);
+    stats.culling_ms.push_back(h.culling_ms);
     stats.keyframes_culled += h.culled_keyframes;
     stats.ba_aborted += h.ba_aborted;
   }

@@ -45,6 +45,11 @@ struct SystemStats {
   /// Per frame: extraction and tracking (tracking without the inline mapping of sequential
   /// mode). Per keyframe processed by local mapping: mapping_ms.
   std::vector<double> extraction_ms, tracking_ms, mapping_ms;
+  /// The parts of mapping_ms, per keyframe (culling: recent landmarks and keyframes).
+  std::vector<double> triangulation_ms, fusion_ms, local_ba_ms, culling_ms;
+  /// Whole-map work on the tracking thread per initialisation or refinement of the IMU
+  /// (visual global BA, inertial-only estimate, full VI BA).
+  std::vector<double> imu_update_ms;
   int keyframes_mapped = 0;  ///< processed by local mapping (not culled while queued)
   int keyframes_culled = 0;  ///< erased as redundant by local mapping
   int ba_aborted = 0;        ///< local BAs stopped early by a new keyframe
