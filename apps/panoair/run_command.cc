@@ -51,12 +51,32 @@ nlohmann::json TimingJson(std::vector<double> ms) {
   return j;
 }
 
+// A visual-inertial run on an IMU that does not cover the images still runs (those frames
+// are tracked visually, and a gap stalls the IMU initialisation): the user is told up front.
+void WarnAboutImuCoverage(const io::SequenceReader& reader) {
+  const io::SequenceReader::ImuSpan& imu = reader.imu_span();
+  const std::vector<core::TimestampNs>& images = reader.image_timestamps();
+  const auto s = [&](core::TimestampNs t) { return 1e-9 * static_cast<double>(t - images[0]); };
+  if (imu.first_t_ns > images.front() || imu.last_t_ns < images.back()) {
+    spdlog::warn(
+        "{}: the IMU covers {:.3f} to {:.3f} s of the images' 0 to {:.3f} s; frames outside it "
+        "are tracked without the IMU",
+        reader.imu_file().string(), s(imu.first_t_ns), s(imu.last_t_ns), s(images.back()));
+  }
+  constexpr core::TimestampNs kMaxGapNs = 50'000'000;  // 50 ms: 50 samples at 1 kHz
+  if (imu.max_gap_ns > kMaxGapNs) {
+    spdlog::warn("{}: the IMU has a gap of {:.3f} s between two rows; preintegration bridges it",
+                 reader.imu_file().string(), 1e-9 * static_cast<double>(imu.max_gap_ns));
+  }
+}
+
 void RunSlam(const RunArgs& args) {
   slam::SystemOptions options = slam::LoadSystemOptions(args.config);
   options.sequential = args.sequential;
   io::SequenceReaderOptions reader_options;
   reader_options.stride = args.stride;
   io::SequenceReader reader(args.sequence, reader_options);
+  if (options.inertial.enabled) WarnAboutImuCoverage(reader);
   std::filesystem::create_directories(args.output);
   // Threads are for speed, never for correctness: OpenCV's own pool stays off so that the
   // sequential mode is exactly reproducible and the two cores go to our stages.

@@ -1,5 +1,6 @@
 #include "io/sequence_reader.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "core/error.h"
@@ -52,7 +53,15 @@ SequenceReader::SequenceReader(const fs::path& dir, const SequenceReaderOptions&
 
   ImuCsvReader imu_rows(ImuFile());
   imu::ImuSample sample;
-  while (imu_rows.Next(&sample)) ++num_imu_samples_;
+  while (imu_rows.Next(&sample)) {
+    if (num_imu_samples_ == 0) {
+      imu_span_.first_t_ns = sample.t_ns;
+    } else {
+      imu_span_.max_gap_ns = std::max(imu_span_.max_gap_ns, sample.t_ns - imu_span_.last_t_ns);
+    }
+    imu_span_.last_t_ns = sample.t_ns;
+    ++num_imu_samples_;
+  }
   if (num_imu_samples_ == 0) throw core::InputError(ImuFile(), 0, "expected at least one IMU row");
 
   Rewind();

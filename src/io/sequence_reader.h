@@ -77,6 +77,13 @@ class SequenceReader {
   /// Random access to one image (checked, gray), independent of the stream position.
   cv::Mat LoadImage(std::size_t index) const;
   std::size_t num_imu_samples() const { return num_imu_samples_; }
+  /// When imu0/data.csv starts and ends, and its longest step between consecutive rows.
+  struct ImuSpan {
+    core::TimestampNs first_t_ns = 0, last_t_ns = 0, max_gap_ns = 0;
+  };
+  const ImuSpan& imu_span() const { return imu_span_; }
+  /// The path of imu0/data.csv (for messages).
+  std::filesystem::path imu_file() const { return ImuFile(); }
 
   /// True when state_groundtruth_estimate0/data.csv exists.
   bool has_ground_truth() const;
@@ -97,6 +104,7 @@ class SequenceReader {
   std::vector<core::TimestampNs> image_t_ns_;
   std::vector<std::string> image_files_;
   std::size_t num_imu_samples_ = 0;
+  ImuSpan imu_span_;
 
   std::optional<ImuCsvReader> imu_stream_;  ///< empty once the IMU file is exhausted
   std::optional<imu::ImuSample> pending_imu_;

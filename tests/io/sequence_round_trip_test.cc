@@ -59,6 +59,14 @@ TEST_F(SequenceRoundTripTest, EveryValueSurvives) {
   EXPECT_EQ(reader.image_timestamps().front(), 1403636579763555584);  // > 2^53, exact
   EXPECT_EQ(reader.num_images(), seq_.images.size());
   EXPECT_EQ(reader.num_imu_samples(), seq_.imu_samples.size());
+  EXPECT_EQ(reader.imu_span().first_t_ns, seq_.imu_samples.front().t_ns);
+  EXPECT_EQ(reader.imu_span().last_t_ns, seq_.imu_samples.back().t_ns);
+  core::TimestampNs max_gap = 0;
+  for (std::size_t k = 1; k < seq_.imu_samples.size(); ++k) {
+    max_gap = std::max(max_gap, seq_.imu_samples[k].t_ns - seq_.imu_samples[k - 1].t_ns);
+  }
+  EXPECT_GT(max_gap, 0);
+  EXPECT_EQ(reader.imu_span().max_gap_ns, max_gap);
 
   std::size_t image_k = 0, imu_j = 0;
   for (const SequenceEvent& e : ReadAll(&reader)) {
@@ -95,6 +103,28 @@ TEST_F(SequenceRoundTripTest, EveryValueSurvives) {
     EXPECT_EQ(gt[i].bias_gyro, seq_.ground_truth[i].bias_gyro);
     EXPECT_EQ(gt[i].bias_accel, seq_.ground_truth[i].bias_accel);
   }
+}
+
+// What `panoair run` warns about: an IMU starting after the first image, and a gap in it.
+TEST_F(SequenceRoundTripTest, ImuSpanShowsALateStartAndAGap) {
+  const std::filesystem::path csv = Dir() / "imu0" / "data.csv";
+  std::vector<std::string> lines = testing::ReadLines(csv);
+  ASSERT_GT(lines.size(), 12u);
+  ASSERT_EQ(lines[0][0], '#');
+  // Rows 1-5 go (the IMU then starts after the first image), and rows 8-10 (a gap of four
+  // periods between rows 7 and 11).
+  std::vector<std::string> kept{lines[0]};
+  for (std::size_t k = 6; k < lines.size(); ++k) {
+    if (k < 8 || k > 10) kept.push_back(lines[k]);
+  }
+  testing::WriteLines(csv, kept);
+  SequenceReader reader(Dir());
+  const auto& imu = seq_.imu_samples;  // row k is imu[k - 1]
+  EXPECT_EQ(reader.num_imu_samples(), imu.size() - 8);
+  EXPECT_EQ(reader.imu_span().first_t_ns, imu[5].t_ns);
+  EXPECT_GT(reader.imu_span().first_t_ns, reader.image_timestamps().front());
+  EXPECT_EQ(reader.imu_span().last_t_ns, imu.back().t_ns);
+  EXPECT_EQ(reader.imu_span().max_gap_ns, imu[10].t_ns - imu[6].t_ns);
 }
 
 TEST_F(SequenceRoundTripTest, FilesFollowTheSpec) {
