@@ -79,7 +79,9 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
   enabled: true
   rolling_shutter_correction: true  # predict observations at their row's time (shutter: rolling)
   dead_reckoning_s: 1.0             # too few inliers: keep the IMU prediction this long
-  max_keyframe_gap_s: 0.5           # a keyframe at least this often; culling keeps gaps below
+  max_keyframe_gap_s: 1.0           # a keyframe at least this often; culling keeps gaps below
+                                    # (ORB-SLAM3: 0.5; 1.0 is as accurate threaded and ~1.6x
+                                    # faster on the 60 s flights, docs/BENCHMARKS.md)
   keyframe_interval_before_init_s: 0.2  # dense keyframes until the IMU is initialised
   reintegrate_bias_change: 0.02     # rad/s or m/s^2: reintegrate a preintegration beyond it
   visual_noise_px: 0.5              # keypoint noise (level-0 px, equator) weighing the visual

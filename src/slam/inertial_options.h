@@ -26,10 +26,12 @@ struct InertialOptions {
   /// After the IMU is initialised, a frame that tracks too few inliers keeps its IMU
   /// prediction for this long before tracking is declared lost (ORB-SLAM3 RECENTLY_LOST).
   double dead_reckoning_s = 1.0;
-  /// Keyframe culling keeps consecutive keyframes at most this far apart in time, so that the
-  /// preintegrations stay short (ORB-SLAM3 refuses a cull leaving a gap over 3 s; 0.5 s keeps
-  /// the bias correction first-order).
-  double max_keyframe_gap_s = 0.5;
+  /// A keyframe at least this often once the IMU is initialised, and keyframe culling keeps
+  /// consecutive keyframes at most this far apart, so that the preintegrations stay short
+  /// (ORB-SLAM3: a keyframe every 0.5 s, no cull leaving a gap over 3 s). 1.0 rather than
+  /// ORB-SLAM3's 0.5: on three 60 s flights, threaded, the same SE3 ATE (sum 0.24 m) at
+  /// 19-29 fps instead of 11-15 (the mapping thread no longer saturates; docs/BENCHMARKS.md).
+  double max_keyframe_gap_s = 1.0;
   /// Until the IMU is initialised a keyframe at least this often, so that the inertial-only
   /// initialisation finds its keyframes within its first seconds.
   double keyframe_interval_before_init_s = 0.2;

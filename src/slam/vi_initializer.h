@@ -18,10 +18,13 @@ namespace panoair::slam {
 struct ViInitializerOptions {
   /// The inertial-only estimate; its max_scale_sigma gates the provisional metric map.
   /// The keyframe positions of a young visual map are 1-4 cm off (measured on short_loop):
-  /// the solver's 2 mm default would make it overconfident (scale 0.86 there).
+  /// the solver's 2 mm default would make it overconfident (scale 0.86 there). Its first
+  /// estimate is only provisional (confirm_max_scale_sigma decides), so it may be looser
+  /// than the solver's 2 % default.
   optimize::InertialInitOptions solver = [] {
     optimize::InertialInitOptions o;
     o.visual_position_sigma_m = 0.01;
+    o.max_scale_sigma = 0.05;
     return o;
   }();
   /// The estimate is re-solved on every new keyframe while the map is only provisionally

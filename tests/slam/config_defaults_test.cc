@@ -1,0 +1,49 @@
+// config/erp_vi.yaml promises that an absent key keeps the default it shows: the values it
+// sets must be the library's defaults, or a user who trims the file gets another system.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "slam/config.h"
+
+namespace panoair::slam {
+namespace {
+
+TEST(ConfigDefaultsTest, TheViFileShowsTheInertialDefaults) {
+  const SystemOptions file =
+      LoadSystemOptions(std::filesystem::path(PANOAIR_SOURCE_DIR) / "config/erp_vi.yaml");
+  const InertialOptions defaults;
+  const InertialOptions& read = file.inertial;
+  EXPECT_TRUE(read.enabled);
+  EXPECT_EQ(read.visual_noise_px, defaults.visual_noise_px);
+  EXPECT_EQ(read.max_keyframe_gap_s, defaults.max_keyframe_gap_s);
+  EXPECT_EQ(read.keyframe_interval_before_init_s, defaults.keyframe_interval_before_init_s);
+  EXPECT_EQ(read.dead_reckoning_s, defaults.dead_reckoning_s);
+  EXPECT_EQ(read.reintegrate_bias_change, defaults.reintegrate_bias_change);
+  EXPECT_EQ(read.ba_stops_on_new_keyframe, defaults.ba_stops_on_new_keyframe);
+  EXPECT_EQ(read.init.refine_after_s, defaults.init.refine_after_s);
+  EXPECT_EQ(read.init.refine_min_sigma_ratio, defaults.init.refine_min_sigma_ratio);
+  EXPECT_EQ(read.init.refine_visual_ba_iterations, defaults.init.refine_visual_ba_iterations);
+  EXPECT_EQ(read.init.confirm_max_scale_sigma, defaults.init.confirm_max_scale_sigma);
+  EXPECT_EQ(read.init.full_ba_window, defaults.init.full_ba_window);
+  EXPECT_EQ(read.init.full_ba_iterations, defaults.init.full_ba_iterations);
+  EXPECT_EQ(read.init.full_ba_gravity, defaults.init.full_ba_gravity);
+  EXPECT_EQ(read.init.solver.visual_position_sigma_m, defaults.init.solver.visual_position_sigma_m);
+  EXPECT_EQ(read.init.solver.max_scale_sigma, defaults.init.solver.max_scale_sigma);
+  EXPECT_EQ(read.init.solver.min_keyframes, defaults.init.solver.min_keyframes);
+  EXPECT_EQ(read.init.solver.min_duration_s, defaults.init.solver.min_duration_s);
+  EXPECT_EQ(read.init.solver.min_acceleration_excitation,
+            defaults.init.solver.min_acceleration_excitation);
+  EXPECT_EQ(read.init.solver.prior_gyro_bias_information,
+            defaults.init.solver.prior_gyro_bias_information);
+  EXPECT_EQ(read.init.solver.prior_accel_bias_information,
+            defaults.init.solver.prior_accel_bias_information);
+  EXPECT_EQ(read.init.solver.max_gravity_sigma_rad, defaults.init.solver.max_gravity_sigma_rad);
+  EXPECT_EQ(read.ba.window, defaults.ba.window);
+  EXPECT_EQ(read.ba.max_fixed_keyframes, defaults.ba.max_fixed_keyframes);
+  EXPECT_EQ(read.ba.max_iterations, defaults.ba.max_iterations);
+  EXPECT_EQ(read.pose.rounds, defaults.pose.rounds);
+}
+
+}  // namespace
+}  // namespace panoair::slam
