@@ -44,6 +44,8 @@ nlohmann::json TimingJson(std::vector<double> ms) {
   auto at = [&ms](double q) {
     return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * (ms.size() - 1) + 0.5))];
   };
+  j["count"] = ms.size();
+  j["total"] = sum;
   j["mean"] = sum / ms.size();
   j["median"] = at(0.5);
   j["p95"] = at(0.95);
@@ -147,7 +149,12 @@ void RunSlam(const RunArgs& args) {
                                          {"local_ba", TimingJson(st.local_ba_ms)},
                                          {"culling", TimingJson(st.culling_ms)}};
   // IMU initialisation attempts and refinements (tracking thread, mapping drained).
-  if (options.inertial.enabled) j["time_ms"]["imu_update"] = TimingJson(st.imu_update_ms);
+  if (options.inertial.enabled) {
+    j["time_ms"]["imu_update"] = TimingJson(st.imu_update_ms);
+    j["time_ms"]["imu_update_parts"] = {{"visual_ba", TimingJson(st.imu_visual_ba_ms)},
+                                        {"inertial_solve", TimingJson(st.imu_solve_ms)},
+                                        {"vi_ba", TimingJson(st.imu_vi_ba_ms)}};
+  }
   j["stride"] = args.stride;
   j["sensor"] = options.inertial.enabled ? "visual-inertial" : "monocular";
   if (options.inertial.enabled) {

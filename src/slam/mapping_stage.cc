@@ -46,6 +46,11 @@ void MappingStage::Submit(map::KeyframeId keyframe) {
   abort_.store(true);  // after the push: the thread's check of the queue then sees it
 }
 
+bool MappingStage::inline_mode() const {
+  std::lock_guard lock(mutex_);
+  return options_.sequential || finished_;
+}
+
 bool MappingStage::Idle() const {
   std::lock_guard lock(mutex_);
   return done_ == submitted_;
@@ -93,6 +98,7 @@ void MappingStage::Run() {
   while (std::optional<map::KeyframeId> keyframe = queue_.Pop()) {
     try {
       Process(*keyframe, &abort_);
+      if (options_.after_keyframe) options_.after_keyframe();
     } catch (...) {
       std::lock_guard lock(mutex_);
       if (!error_) error_ = std::current_exception();

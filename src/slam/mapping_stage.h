@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -23,6 +24,9 @@ struct MappingStageOptions {
   /// Keyframes the queue holds; Submit waits while it is full (ORB-SLAM lets tracking insert
   /// while fewer than 3 wait, Tracking::NeedNewKeyFrame).
   int queue_capacity = 3;
+  /// Called on the mapping thread after each keyframe processed there (not inline), e.g. the
+  /// IMU initialisation that ORB-SLAM3 runs in LocalMapping. Its exceptions are the thread's.
+  std::function<void()> after_keyframe;
   void Check() const;
 };
 
@@ -60,6 +64,8 @@ class MappingStage {
   /// Statistics of every processed keyframe, in processing order.
   std::vector<LocalMappingStats> history() const;
   bool sequential() const { return options_.sequential; }
+  /// Submit processes inline: sequential mode, or after Finish().
+  bool inline_mode() const;
 
  private:
   void Run();

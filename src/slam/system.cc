@@ -52,6 +52,7 @@ System::System(const io::CameraConfig& camera, const io::ImuConfig& imu,
   stage.sequential = options_.sequential;
   // Tracking inserts while fewer than max_queued_keyframes wait, so the queue never blocks it.
   stage.queue_capacity = options_.tracking.max_queued_keyframes;
+  stage.after_keyframe = [this] { OnKeyframeMapped(); };
   mapping_stage_ = std::make_unique<MappingStage>(local_mapping_.get(), stage);
   tracking_ = std::make_unique<Tracking>(map_.get(), mapping_stage_.get(), camera_, T_b_c_,
                                          options_.tracking);
@@ -75,77 +76,110 @@ void System::AddImu(const imu::ImuSample& sample) {
 }
 
 void System::UpdateInertial() {
-  if (!inertial_ || tracking_->state() != TrackingState::kOk) return;
+  if (!inertial_ || !mapping_stage_->inline_mode() || tracking_->state() != TrackingState::kOk) {
+    return;
+  }
   // An attempt per new keyframe at most (ORB-SLAM3 tries in LocalMapping, per keyframe).
   if (stats_.keyframes_inserted == keyframes_at_last_attempt_) return;
   keyframes_at_last_attempt_ = stats_.keyframes_inserted;
   if (!vi_initializer_->Due(*map_)) return;
-  struct RecordOnExit {  // every return below ends one timed update
-    std::vector<double>* ms;
-    std::chrono::steady_clock::time_point start;
-    ~RecordOnExit() { ms->push_back(MsSince(start)); }
-  } record{&stats_.imu_update_ms, std::chrono::steady_clock::now()};
-  // The map changes frame: nothing may be mid-way through it. Between two frames tracking
-  // holds nothing; local mapping finishes its queue first.
-  mapping_stage_->Drain();
+  RunInertialUpdate(/*concurrent=*/false);
+}
+
+void System::OnKeyframeMapped() {
+  if (!inertial_) return;
+  {
+    std::lock_guard frames(frame_mutex_);
+    if (tracking_->state() != TrackingState::kOk) return;
+  }
+  if (!vi_initializer_->Due(*map_)) return;
+  RunInertialUpdate(/*concurrent=*/true);
+}
+
+std::unique_lock<std::mutex> System::LockFrames(bool concurrent) {
+  return concurrent ? std::unique_lock(frame_mutex_) : std::unique_lock<std::mutex>();
+}
+
+void System::RunInertialUpdate(bool concurrent) {
+  // Local mapping is not running: this is its thread, or it is inline. Tracking may run
+  // meanwhile (concurrent): it sees the map's keyframes move as after a local BA, but every
+  // change of the map's frame happens between two of its frames (frame_mutex_).
+  const auto start = std::chrono::steady_clock::now();
   const bool unbent =
       vi_initializer_->PrepareRefinement(*map_, camera_, options_.mapping.ba.residual);
+  const double visual_ba_ms = MsSince(start);
+  const auto solve_start = std::chrono::steady_clock::now();
   const std::optional<MapTransform> transform = vi_initializer_->Solve(*map_);
-  stats_.imu_init_attempts = vi_initializer_->attempts();
-  if (!transform) {
-    // A failed refinement after the visual BA: the VI BA brings velocities and biases back.
-    if (unbent) FullViBundleAdjustment();
-    return;
-  }
+  const double solve_ms = MsSince(solve_start);
   {
-    std::unique_lock lock(map_->mutex());
-    vi_initializer_->Apply(*transform, map_.get());
+    std::unique_lock frames = LockFrames(concurrent);
+    if (unbent) stats_.imu_visual_ba_ms.push_back(visual_ba_ms);
+    stats_.imu_solve_ms.push_back(solve_ms);
+    stats_.imu_init_attempts = vi_initializer_->attempts();
   }
-  FollowMapTransform(*transform);
+  if (transform) {
+    std::unique_lock frames = LockFrames(concurrent);
+    {
+      std::unique_lock lock(map_->mutex());
+      vi_initializer_->Apply(*transform, map_.get());
+    }
+    FollowMapTransform(*transform);
+    RecordTransform(*transform);
+  }
+  // After a failed refinement the visual BA's map needs the VI BA's velocities and biases back.
+  if (vi_initializer_->initialized() && (transform || unbent)) FullViBundleAdjustment(concurrent);
+  std::unique_lock frames = LockFrames(concurrent);
+  stats_.imu_update_ms.push_back(MsSince(start));
+}
+
+void System::RecordTransform(const MapTransform& transform) {
   const double image_time_s =
       1e-9 * static_cast<double>(records_.empty() ? 0 : records_.back().t_ns - first_image_ns_);
-  const imu::ImuBias& b = transform->result.bias;
-  if (transform->first) {
-    stats_.imu_init_scale = transform->scale;
+  const imu::ImuBias& b = transform.result.bias;
+  if (transform.first) {
+    stats_.imu_init_scale = transform.scale;
     stats_.imu_init_time_s = image_time_s;
     spdlog::info(
         "run: map metric after {:.2f} s of map, scale {:.4f} (sigma {:.1f} %), {} keyframes, "
         "bias gyro ({:.5f}, {:.5f}, {:.5f}) accel ({:.4f}, {:.4f}, {:.4f})",
-        transform->map_time_s, transform->scale, 100 * transform->result.scale_sigma,
-        transform->result.velocities.size(), b.gyro.x(), b.gyro.y(), b.gyro.z(), b.accel.x(),
+        transform.map_time_s, transform.scale, 100 * transform.result.scale_sigma,
+        transform.result.velocities.size(), b.gyro.x(), b.gyro.y(), b.gyro.z(), b.accel.x(),
         b.accel.y(), b.accel.z());
-  } else if (!transform->confirms) {
+  } else if (!transform.confirms) {
     if (vi_initializer_->initialized()) {
       ++stats_.imu_refinements;
-      stats_.imu_refine_scales.push_back(transform->scale);
+      stats_.imu_refine_scales.push_back(transform.scale);
     } else {
-      stats_.imu_provisional_scales.push_back(transform->scale);
+      stats_.imu_provisional_scales.push_back(transform.scale);
     }
   }
-  if (transform->confirms) {
+  if (transform.confirms) {
     stats_.imu_initialized = true;
     stats_.imu_confirm_time_s = image_time_s;
-    stats_.imu_confirm_scale_sigma = transform->result.scale_sigma;
+    stats_.imu_confirm_scale_sigma = transform.result.scale_sigma;
     spdlog::info(
         "run: visual-inertial after {:.2f} s of map (scale sigma {:.2f} %), bias gyro ({:.5f}, "
         "{:.5f}, {:.5f}) accel ({:.4f}, {:.4f}, {:.4f})",
-        transform->map_time_s, 100 * transform->result.scale_sigma, b.gyro.x(), b.gyro.y(),
+        transform.map_time_s, 100 * transform.result.scale_sigma, b.gyro.x(), b.gyro.y(),
         b.gyro.z(), b.accel.x(), b.accel.y(), b.accel.z());
   }
-  if (!vi_initializer_->initialized()) return;  // provisional: the map stays visual
-  FullViBundleAdjustment();
 }
 
-void System::FullViBundleAdjustment() {
-  core::SO3 R_gravity;
-  vi_initializer_->FullBundleAdjustment(*map_, camera_, g_w_, options_.mapping.ba.residual,
-                                        &R_gravity);
-  // The BA's gravity correction turned the world: frame state follows as for a refinement.
-  MapTransform tilt;
-  tilt.R_new_old = R_gravity;
+void System::FullViBundleAdjustment(bool concurrent) {
+  const auto start = std::chrono::steady_clock::now();
+  const optimize::ViBAProblem problem = vi_initializer_->SolveFullBundleAdjustment(
+      *map_, camera_, g_w_, options_.mapping.ba.residual);
+  std::unique_lock frames = LockFrames(concurrent);
+  MapTransform tilt;  // the BA's gravity correction turns the world: frame state follows
+  {
+    std::unique_lock lock(map_->mutex());
+    tilt.R_new_old = vi_initializer_->ApplyFullBundleAdjustment(
+        problem, camera_, g_w_, options_.mapping.ba.residual, map_.get());
+  }
   spdlog::debug("run: the VI BA turned gravity by {:.3f} deg",
-                R_gravity.Log().norm() * 180.0 / M_PI);
+                tilt.R_new_old.Log().norm() * 180.0 / M_PI);
   FollowMapTransform(tilt);
+  stats_.imu_vi_ba_ms.push_back(MsSince(start));
 }
 
 void System::FollowMapTransform(const MapTransform& transform) {
@@ -178,7 +212,11 @@ System::~System() {
 void System::Finish() { mapping_stage_->Finish(); }
 
 SystemStats System::stats() const {
-  SystemStats stats = stats_;
+  SystemStats stats;
+  {
+    std::lock_guard frames(frame_mutex_);
+    stats = stats_;
+  }
   const std::vector<LocalMappingStats> history = mapping_stage_->history();
   stats.mapping_ms.clear();
   stats.triangulation_ms.clear();
@@ -220,6 +258,7 @@ TrackingResult System::ProcessImage(std::size_t image_index, core::TimestampNs t
   frame.ResetAssociations();
   stats_.extraction_ms.push_back(MsSince(t0));
 
+  std::unique_lock frames(frame_mutex_);
   const auto t1 = std::chrono::steady_clock::now();
   TrackingResult result = tracking_->Track(&frame);
   const double total_ms = MsSince(t1);
@@ -251,6 +290,7 @@ TrackingResult System::ProcessImage(std::size_t image_index, core::TimestampNs t
     ++stats_.lost;
   }
   if (result.dead_reckoning) ++stats_.dead_reckoning_frames;
+  frames.unlock();  // the reset waits for the mapping thread, which may want the lock
   if (result.state == TrackingState::kLost) ArchiveAndReset();
   return result;
 }

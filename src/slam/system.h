@@ -2,6 +2,7 @@
 
 #include <map>
 #include <memory>
+#include <mutex>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -50,6 +51,9 @@ struct SystemStats {
   /// Whole-map work on the tracking thread per initialisation or refinement of the IMU
   /// (visual global BA, inertial-only estimate, full VI BA).
   std::vector<double> imu_update_ms;
+  /// Its parts: the visual global BA before a refinement, the inertial-only estimate, the
+  /// full VI BA (per update that ran it).
+  std::vector<double> imu_visual_ba_ms, imu_solve_ms, imu_vi_ba_ms;
   int keyframes_mapped = 0;  ///< processed by local mapping (not culled while queued)
   int keyframes_culled = 0;  ///< erased as redundant by local mapping
   int ba_aborted = 0;        ///< local BAs stopped early by a new keyframe
@@ -122,12 +126,24 @@ class System {
   /// The map (archived or current) that tracked the most frames.
   Epoch BestEpoch() const;
   void ArchiveAndReset();
-  /// Visual-inertial: runs a due IMU initialisation or refinement between two frames, with
-  /// local mapping drained, and makes everything kept in the map's frame follow.
+  /// Visual-inertial, local mapping inline (sequential mode): runs a due IMU initialisation
+  /// or refinement at the start of a frame, after the keyframe that made it due.
   void UpdateInertial();
+  /// Visual-inertial, local mapping on its own thread: the same, on that thread, after each
+  /// keyframe it processed (as ORB-SLAM3's LocalMapping::InitializeIMU): tracking goes on
+  /// meanwhile and only waits while the map changes frame.
+  void OnKeyframeMapped();
+  /// The IMU initialisation or refinement that is due (visual BA, inertial-only estimate, the
+  /// map transformed, full VI BA), with local mapping not running. concurrent: tracking runs
+  /// on another thread, so every change of the map's frame takes frame_mutex_.
+  void RunInertialUpdate(bool concurrent);
+  /// frame_mutex_ locked when concurrent, an empty lock otherwise.
+  std::unique_lock<std::mutex> LockFrames(bool concurrent);
+  /// The stats and log lines of an applied transform.
+  void RecordTransform(const MapTransform& transform);
   void FollowMapTransform(const MapTransform& transform);
   /// The initialiser's full VI BA, and its gravity correction followed.
-  void FullViBundleAdjustment();
+  void FullViBundleAdjustment(bool concurrent);
 
   camera::Equirectangular camera_;
   core::SE3 T_b_c_;       ///< the mount the optimisation uses now
@@ -148,6 +164,11 @@ class System {
   std::unique_ptr<Tracking> tracking_;
   std::vector<FrameRecord> records_;
   std::vector<Epoch> archived_;
+  /// Held by tracking for each frame (Track and its record) and by the mapping thread while it
+  /// moves the map into a new frame and the state below follows (FollowMapTransform), so that
+  /// no frame is tracked half in the old frame and half in the new. Also guards the IMU stats
+  /// the mapping thread writes.
+  mutable std::mutex frame_mutex_;
   SystemStats stats_;
 };
 

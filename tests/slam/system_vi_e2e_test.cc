@@ -42,11 +42,13 @@ class SystemViE2E : public ::testing::Test {
 };
 fs::path* SystemViE2E::dir_ = nullptr;
 
-TEST_F(SystemViE2E, InitialisesTheImuAndEstimatesAMetricGravityAlignedTrajectory) {
-  io::SequenceReader reader(*dir_);
+// The whole check, for local mapping inline (sequential) or on its own thread, where the IMU
+// initialisation and refinements run too while tracking goes on.
+void ExpectMetricGravityAlignedRun(const fs::path& dir, bool sequential) {
+  io::SequenceReader reader(dir);
   SystemOptions options = LoadSystemOptions(fs::path(PANOAIR_SOURCE_DIR) / "config/erp_vi.yaml");
   ASSERT_TRUE(options.inertial.enabled);
-  options.sequential = true;
+  options.sequential = sequential;
   System system(reader.camera(), reader.imu(), options);
   FeedSequence(&reader, &system, true, 0);
   system.Finish();
@@ -68,10 +70,11 @@ TEST_F(SystemViE2E, InitialisesTheImuAndEstimatesAMetricGravityAlignedTrajectory
   sim3.alignment = eval::AlignmentMode::kSim3;
   const eval::EvalResult metric = eval::Evaluate(gt, frames, se3);
   const eval::EvalResult scaled = eval::Evaluate(gt, frames, sim3);
-  std::cout << "VI: init after " << stats.imu_init_time_s << " s, SE3 ATE " << metric.ate.rmse
-            << " m over " << metric.gt_length_m << " m, sim3 scale " << scaled.scale << "\n";
-  RecordProperty("se3_ate_rmse_m", std::to_string(metric.ate.rmse));
-  RecordProperty("sim3_scale", std::to_string(scaled.scale));
+  std::cout << (sequential ? "sequential" : "threaded") << " VI: init after "
+            << stats.imu_init_time_s << " s, SE3 ATE " << metric.ate.rmse << " m over "
+            << metric.gt_length_m << " m, sim3 scale " << scaled.scale << "\n";
+  ::testing::Test::RecordProperty("se3_ate_rmse_m", std::to_string(metric.ate.rmse));
+  ::testing::Test::RecordProperty("sim3_scale", std::to_string(scaled.scale));
   // Metric: the Sim3 alignment needs almost no scale (a monocular map's is ~1/50 here).
   EXPECT_GT(scaled.scale, 0.95);
   EXPECT_LT(scaled.scale, 1.05);
@@ -89,6 +92,14 @@ TEST_F(SystemViE2E, InitialisesTheImuAndEstimatesAMetricGravityAlignedTrajectory
   const double tilt_est = std::acos(std::min(1.0, z_body_w.z()));
   const double tilt_gt = std::acos(std::min(1.0, z_body_gt.z()));
   EXPECT_NEAR(tilt_est, tilt_gt, 2.0 * 3.14159265358979 / 180.0);
+}
+
+TEST_F(SystemViE2E, InitialisesTheImuAndEstimatesAMetricGravityAlignedTrajectory) {
+  ExpectMetricGravityAlignedRun(*dir_, /*sequential=*/true);
+}
+
+TEST_F(SystemViE2E, DoesTheSameWithTheImuInitialisedOnTheMappingThread) {
+  ExpectMetricGravityAlignedRun(*dir_, /*sequential=*/false);
 }
 
 }  // namespace
