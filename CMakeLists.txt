@@ -24,8 +24,11 @@ if(PANOAIR_WERROR)
   add_compile_options(-Werror)
 endif()
 # Release keeps assertions on: the cheap invariant checks of the library must fire in the
-# builds we measure too (architecture.md, "Errors").
+# builds we measure too (architecture.md, "Errors"). Eigen's own checks are not cheap: a range
+# check on every coefficient access of the small fixed-size products in the residuals and
+# matching loops; Release turns those off (EIGEN_NO_DEBUG), our assert()s stay.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+add_compile_definitions($<$<CONFIG:Release>:EIGEN_NO_DEBUG>)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)

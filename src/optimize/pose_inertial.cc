@@ -1,68 +1,176 @@
 #include "optimize/pose_inertial.h"
 
-#include <ceres/loss_function.h>
-#include <ceres/problem.h>
-#include <ceres/solver.h>
-
+#include <Eigen/Cholesky>
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
 #include <limits>
 
-#include "optimize/ba_problem.h"
 #include "optimize/inertial_cost.h"
 #include "optimize/pose_manifold.h"
-#include "optimize/reprojection_cost.h"
+#include "optimize/pose_visual_problem.h"
 
 namespace panoair::optimize {
 namespace {
 
+using Vector15d = Eigen::Matrix<double, 15, 1>;
+using Matrix15d = Eigen::Matrix<double, 15, 15>;
+
 // ORB-SLAM3 drops the robust kernel from the third round on, as in PoseOptimization.
 constexpr int kHuberRounds = 2;
+// As OptimizePose: a round stops when the step is below this (metres, radians, m/s, and bias
+// units) or when an accepted step lowers the cost by less than this fraction (Ceres' default
+// function_tolerance).
+constexpr double kStepTolerance = 1e-7;
+constexpr double kCostTolerance = 1e-6;
+constexpr double kInitialLambda = 1e-4;
+constexpr double kMaxLambda = 1e8;
 
-// A state as Ceres blocks.
-struct StateBlocks {
+// The frame's free state; its tangent is [dp, dphi (PoseManifold), dv, dbg, dba].
+struct FrameState {
   std::array<double, 7> pose{};
-  std::array<double, 3> v{}, bg{}, ba{};
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bg = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ba = Eigen::Vector3d::Zero();
 
-  explicit StateBlocks(const InertialState& s) {
+  explicit FrameState(const InertialState& s) : v(s.v_w), bg(s.bias.gyro), ba(s.bias.accel) {
     PoseToBlock(s.T_w_b, pose.data());
-    Eigen::Map<Eigen::Vector3d>(v.data()) = s.v_w;
-    Eigen::Map<Eigen::Vector3d>(bg.data()) = s.bias.gyro;
-    Eigen::Map<Eigen::Vector3d>(ba.data()) = s.bias.accel;
   }
   InertialState ToState() const {
     InertialState s;
     s.T_w_b = BlockToPose(pose.data());
-    s.v_w = Eigen::Map<const Eigen::Vector3d>(v.data());
-    s.bias.gyro = Eigen::Map<const Eigen::Vector3d>(bg.data());
-    s.bias.accel = Eigen::Map<const Eigen::Vector3d>(ba.data());
+    s.v_w = v;
+    s.bias.gyro = bg;
+    s.bias.accel = ba;
     return s;
   }
   bool AllFinite() const {
-    for (const auto* a : {v.data(), bg.data(), ba.data()}) {
-      for (int k = 0; k < 3; ++k) {
-        if (!std::isfinite(a[k])) return false;
-      }
-    }
-    for (double x : pose) {
-      if (!std::isfinite(x)) return false;
-    }
-    return true;
+    return std::all_of(pose.begin(), pose.end(), [](double x) { return std::isfinite(x); }) &&
+           v.allFinite() && bg.allFinite() && ba.allFinite();
   }
 };
 
-// chi2 = sigma^2 |r|^2 of every observation at the frame's pose (infinity where undefined).
-std::vector<double> Chi2(const camera::Equirectangular& camera, const core::SE3& T_b_c,
-                         camera::ResidualKind kind, const core::SE3& T_w_b,
-                         const std::vector<PoseObservation>& observations) {
-  std::vector<double> chi2(observations.size());
-  for (std::size_t k = 0; k < observations.size(); ++k) {
-    const std::optional<double> c =
-        ObservationChi2(camera, T_w_b, T_b_c, observations[k].obs, kind, observations[k].p_w);
-    chi2[k] = c.value_or(std::numeric_limits<double>::infinity());
+struct Linearization {
+  Matrix15d H = Matrix15d::Zero();
+  Vector15d g = Vector15d::Zero();
+  double cost = 0.0;
+};
+
+// The frame's cost: visual_weight * sum rho(|r_k|^2) over the active observations, plus the
+// squared whitened InertialCost from the fixed reference and BiasWalkCost to it; the same
+// cost functions as the VI BA, evaluated directly instead of through a Ceres problem (which
+// cost more to build each round than the 15-dof solve itself).
+class PoseInertialProblem {
+ public:
+  PoseInertialProblem(const camera::Equirectangular& camera, const core::SE3& T_b_c,
+                      const Eigen::Vector3d& g_w, const InertialState& reference,
+                      const std::shared_ptr<const imu::Preintegrated>& reference_to_frame,
+                      const std::vector<PoseObservation>& observations,
+                      const PoseInertialOptions& options)
+      : visual_(camera, T_b_c, observations, options.residual),
+        inertial_(reference_to_frame, g_w),
+        bias_walk_(reference_to_frame->bias_walk_covariance()),
+        visual_weight_(1.0 / (options.visual_noise_px * options.visual_noise_px)),
+        reference_(reference) {}
+
+  Linearization Linearize(const FrameState& s, const std::vector<bool>& active, bool huber,
+                          double delta) const {
+    Linearization lin;
+    const PoseLinearization visual = visual_.Linearize(s.pose.data(), active, huber, delta);
+    if (!std::isfinite(visual.cost)) {
+      lin.cost = std::numeric_limits<double>::infinity();
+      return lin;
+    }
+    lin.H.topLeftCorner<6, 6>() = visual_weight_ * visual.H;
+    lin.g.head<6>() = visual_weight_ * visual.g;
+    lin.cost = visual_weight_ * visual.cost;
+
+    Eigen::Matrix<double, 9, 1> r_inertial;
+    Eigen::Matrix<double, 9, 7, Eigen::RowMajor> J_pose;
+    Eigen::Matrix<double, 9, 3, Eigen::RowMajor> J_v;
+    const double* inertial_blocks[6] = {reference_.pose.data(), reference_.v.data(),
+                                        reference_.bg.data(),   reference_.ba.data(),
+                                        s.pose.data(),          s.v.data()};
+    double* inertial_jacobians[6] = {nullptr, nullptr, nullptr, nullptr, J_pose.data(), J_v.data()};
+    if (!inertial_.Evaluate(inertial_blocks, r_inertial.data(), inertial_jacobians)) {
+      lin.cost = std::numeric_limits<double>::infinity();
+      return lin;
+    }
+    Eigen::Matrix<double, 9, 9> J_i;  // columns: pose tangent (6), velocity (3)
+    J_i.leftCols<6>() = J_pose.leftCols<6>();
+    J_i.rightCols<3>() = J_v;
+    lin.H.topLeftCorner<9, 9>().noalias() += J_i.transpose() * J_i;
+    lin.g.head<9>().noalias() += J_i.transpose() * r_inertial;
+    lin.cost += r_inertial.squaredNorm();
+
+    Eigen::Matrix<double, 6, 1> r_walk;
+    Eigen::Matrix<double, 6, 3, Eigen::RowMajor> J_bg, J_ba;
+    const double* walk_blocks[4] = {reference_.bg.data(), reference_.ba.data(), s.bg.data(),
+                                    s.ba.data()};
+    double* walk_jacobians[4] = {nullptr, nullptr, J_bg.data(), J_ba.data()};
+    bias_walk_.Evaluate(walk_blocks, r_walk.data(), walk_jacobians);
+    Eigen::Matrix<double, 6, 6> J_b;  // columns: gyro bias, accel bias
+    J_b.leftCols<3>() = J_bg;
+    J_b.rightCols<3>() = J_ba;
+    lin.H.bottomRightCorner<6, 6>().noalias() += J_b.transpose() * J_b;
+    lin.g.tail<6>().noalias() += J_b.transpose() * r_walk;
+    lin.cost += r_walk.squaredNorm();
+    return lin;
   }
-  return chi2;
+
+  FrameState Retract(const FrameState& s, const Vector15d& dx) const {
+    FrameState out = s;
+    manifold_.Plus(s.pose.data(), dx.data(), out.pose.data());
+    out.v += dx.segment<3>(6);
+    out.bg += dx.segment<3>(9);
+    out.ba += dx.segment<3>(12);
+    return out;
+  }
+
+  void Chi2(const FrameState& s, std::vector<double>* chi2) const {
+    visual_.Chi2(s.pose.data(), chi2);
+  }
+
+ private:
+  PoseVisualProblem visual_;
+  InertialCost inertial_;
+  BiasWalkCost bias_walk_;
+  double visual_weight_;
+  FrameState reference_;
+  PoseManifold manifold_;
+};
+
+// One round of Levenberg-Marquardt from `state` (updated in place), as OptimizePose's rounds.
+// Returns true when it stopped on a convergence test rather than on the iteration cap.
+bool RunRound(const PoseInertialProblem& problem, const std::vector<bool>& active, bool huber,
+              double delta, int iterations, FrameState* state) {
+  Linearization lin = problem.Linearize(*state, active, huber, delta);
+  if (!std::isfinite(lin.cost)) return false;
+  double lambda = kInitialLambda;
+  for (int it = 0; it < iterations; ++it) {
+    Matrix15d A = lin.H;
+    // Marquardt's scaling by the diagonal keeps the units comparable; the floor keeps A
+    // positive definite when a direction is unobserved.
+    A.diagonal() += lambda * lin.H.diagonal().cwiseMax(1e-12);
+    const Vector15d dx = A.ldlt().solve(-lin.g);
+    if (!dx.allFinite()) return false;
+    const FrameState trial = problem.Retract(*state, dx);
+    const Linearization next = problem.Linearize(trial, active, huber, delta);
+    if (next.cost < lin.cost) {
+      const double decrease = lin.cost - next.cost;
+      *state = trial;
+      const bool small_cost = decrease <= kCostTolerance * lin.cost;
+      lin = next;
+      lambda = std::max(lambda * 0.1, 1e-12);
+      if (dx.norm() < kStepTolerance || small_cost) return true;
+    } else {
+      if (dx.norm() < kStepTolerance) return true;  // at the minimum to rounding
+      lambda *= 10.0;
+      if (lambda > kMaxLambda) return true;  // no descent left: a (local) minimum
+    }
+  }
+  return false;
 }
 
 }  // namespace
@@ -79,58 +187,34 @@ PoseInertialResult OptimizePoseInertial(
   result.state = initial;
   result.inlier.assign(n, false);
 
-  StateBlocks ref(reference);
-  StateBlocks frame(initial);
-  PoseManifold manifold;
-  ceres::HuberLoss huber(std::sqrt(options.chi2_threshold));
-  const double visual_weight = 1.0 / (options.visual_noise_px * options.visual_noise_px);
-  ceres::ScaledLoss weighted_huber(&huber, visual_weight, ceres::DO_NOT_TAKE_OWNERSHIP);
-  ceres::ScaledLoss weighted(nullptr, visual_weight, ceres::DO_NOT_TAKE_OWNERSHIP);
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.num_threads = 1;
-  solver_options.max_num_iterations = options.iterations_per_round;
-  solver_options.logging_type = ceres::SILENT;
-
+  const PoseInertialProblem problem(camera, T_b_c, g_w, reference, reference_to_frame, observations,
+                                    options);
+  const double delta = std::sqrt(options.chi2_threshold);
+  FrameState frame(initial);
   // The first round takes every observation with a defined residual (Huber bounds the gross
   // ones); later rounds the inliers of the previous round.
-  std::vector<double> chi2 = Chi2(camera, T_b_c, options.residual, initial.T_w_b, observations);
+  std::vector<double> chi2;
+  problem.Chi2(frame, &chi2);
   std::vector<bool> active(n);
   for (std::size_t k = 0; k < n; ++k) active[k] = std::isfinite(chi2[k]);
   bool converged = false;
+  std::vector<bool> previous_active;
+  bool previous_huber = false;
   for (int round = 0; round < options.rounds; ++round) {
     const bool use_huber = options.use_huber && round < kHuberRounds;
-    ceres::Problem::Options problem_options;
-    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(problem_options);
-    problem.AddParameterBlock(ref.pose.data(), 7, &manifold);
-    problem.AddParameterBlock(frame.pose.data(), 7, &manifold);
-    problem.AddResidualBlock(new InertialCost(reference_to_frame, g_w), nullptr, ref.pose.data(),
-                             ref.v.data(), ref.bg.data(), ref.ba.data(), frame.pose.data(),
-                             frame.v.data());
-    problem.AddResidualBlock(new BiasWalkCost(reference_to_frame->bias_walk_covariance()), nullptr,
-                             ref.bg.data(), ref.ba.data(), frame.bg.data(), frame.ba.data());
-    for (double* block : {ref.pose.data(), ref.v.data(), ref.bg.data(), ref.ba.data()}) {
-      problem.SetParameterBlockConstant(block);
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      if (!active[k]) continue;
-      problem.AddResidualBlock(new PoseOnlyReprojectionCost(&camera, T_b_c, observations[k].obs,
-                                                            options.residual, observations[k].p_w),
-                               use_huber ? &weighted_huber : &weighted, frame.pose.data());
-    }
-    const StateBlocks before = frame;
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver_options, &problem, &summary);
-    if (!summary.IsSolutionUsable() || !frame.AllFinite()) {
+    // The same problem from the point where the last round converged would only confirm it.
+    if (converged && use_huber == previous_huber && active == previous_active) break;
+    const FrameState before = frame;
+    converged = RunRound(problem, active, use_huber, delta, options.iterations_per_round, &frame);
+    if (!frame.AllFinite()) {
       frame = before;
       converged = false;
       break;
     }
-    converged = summary.termination_type == ceres::CONVERGENCE;
+    previous_active = active;
+    previous_huber = use_huber;
     // Re-test every observation, the excluded ones too (ORB-SLAM re-evaluates them).
-    chi2 = Chi2(camera, T_b_c, options.residual, BlockToPose(frame.pose.data()), observations);
+    problem.Chi2(frame, &chi2);
     for (std::size_t k = 0; k < n; ++k) active[k] = chi2[k] <= options.chi2_threshold;
   }
   result.state = frame.ToState();

@@ -52,8 +52,8 @@ struct PoseInertialResult {
 
 /// Refines the state of frame j from `initial` (e.g. Preintegrated::Predict from the
 /// reference). `reference_to_frame` is the IMU preintegrated from the reference's time to
-/// the frame's (non-null), g_w gravity in the world (z up). Deterministic: one thread, Ceres
-/// dense QR per round, fixed order.
+/// the frame's (non-null), g_w gravity in the world (z up). Deterministic: one thread, a dense
+/// 15x15 Levenberg-Marquardt per round, fixed order.
 PoseInertialResult OptimizePoseInertial(
     const camera::Equirectangular& camera, const core::SE3& T_b_c, const Eigen::Vector3d& g_w,
     const InertialState& reference,

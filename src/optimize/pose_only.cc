@@ -6,8 +6,7 @@
 #include <limits>
 
 #include "optimize/pose_manifold.h"
-#include "optimize/pose_only_residual.h"
-#include "optimize/rolling_shutter.h"
+#include "optimize/pose_visual_problem.h"
 
 namespace panoair::optimize {
 namespace {
@@ -30,110 +29,12 @@ constexpr double kCostTolerance = 1e-6;
 constexpr double kInitialLambda = 1e-4;
 constexpr double kMaxLambda = 1e8;
 
-// Gauss-Newton normal equations of the active observations at one pose, with the robust cost.
-struct Linearization {
-  Matrix6d H = Matrix6d::Zero();
-  Vector6d g = Vector6d::Zero();
-  double cost = 0.0;  // sum of rho(chi2)
-};
-
-// Huber on the squared norm s, as g2o's RobustKernelHuber: rho(s) = s inside, 2 d sqrt(s) - d^2
-// outside; its derivative is the IRLS weight of the residual.
-void Huber(double s, double delta, double* rho, double* weight) {
-  const double d2 = delta * delta;
-  if (s <= d2) {
-    *rho = s;
-    *weight = 1.0;
-  } else {
-    const double n = std::sqrt(s);
-    *rho = 2.0 * delta * n - d2;
-    *weight = delta / n;
-  }
-}
-
-class PoseProblem {
- public:
-  PoseProblem(const camera::Equirectangular& camera, const core::SE3& T_b_c,
-              const std::vector<PoseObservation>& observations, camera::ResidualKind kind)
-      : residual_(camera, T_b_c, kind), observations_(observations) {
-    // A rolling-shutter observation's mount costs an Exp to form and does not change with the
-    // pose: formed once here rather than at each of the solver's evaluations. Without any, the
-    // plain Evaluate keeps the global-shutter path and its memory traffic as they were.
-    const bool rolling =
-        std::any_of(observations.begin(), observations.end(),
-                    [](const PoseObservation& o) { return HasRollingShutter(o.obs); });
-    if (rolling) {
-      mounts_.reserve(observations.size());
-      for (const PoseObservation& o : observations) mounts_.push_back(residual_.MountOf(o.obs));
-    }
-  }
-
-  // Normal equations over the active observations. A pose at which an active residual is
-  // undefined (behind the tangent plane, on the polar axis) costs infinity, so the step that
-  // reached it is rejected, as Ceres does when a cost function returns false.
-  Linearization Linearize(const double* pose, const std::vector<bool>& active, bool huber,
-                          double delta) const {
-    Linearization lin;
-    PoseOnlyResidual residual = residual_;
-    residual.SetPose(BlockToPose(pose));
-    Eigen::Matrix<double, 2, 6> J;
-    Eigen::Vector2d r;
-    for (std::size_t i = 0; i < observations_.size(); ++i) {
-      if (!active[i]) continue;
-      if (!Evaluate(residual, i, &r, &J)) {
-        lin.cost = std::numeric_limits<double>::infinity();
-        return lin;
-      }
-      const double s = r.squaredNorm();
-      double rho = s, w = 1.0;
-      if (huber) Huber(s, delta, &rho, &w);
-      // Upper triangle only, on raw arrays: Eigen's lazy 6x2 * 2x6 product is not inlined at
-      // -O2 and range-checks every access (assertions stay on), half the time of this loop.
-      const double* Jd = J.data();  // (i, a) at i + 2 a
-      double* H = lin.H.data();     // (a, b) at a + 6 b
-      for (int a = 0; a < 6; ++a) {
-        const double wa0 = w * Jd[2 * a], wa1 = w * Jd[2 * a + 1];
-        for (int b = a; b < 6; ++b) H[a + 6 * b] += wa0 * Jd[2 * b] + wa1 * Jd[2 * b + 1];
-        lin.g[a] += wa0 * r[0] + wa1 * r[1];
-      }
-      lin.cost += rho;
-    }
-    lin.H.triangularView<Eigen::StrictlyLower>() = lin.H.transpose();
-    return lin;
-  }
-
-  // chi2 = |r|^2 (r sigma-weighted) of every observation at `pose`; infinity where the
-  // residual is undefined.
-  void Chi2(const double* pose, std::vector<double>* chi2) const {
-    chi2->resize(observations_.size());
-    PoseOnlyResidual residual = residual_;
-    residual.SetPose(BlockToPose(pose));
-    Eigen::Vector2d r;
-    for (std::size_t i = 0; i < observations_.size(); ++i) {
-      (*chi2)[i] = Evaluate(residual, i, &r, nullptr) ? r.squaredNorm()
-                                                      : std::numeric_limits<double>::infinity();
-    }
-  }
-
- private:
-  bool Evaluate(const PoseOnlyResidual& residual, std::size_t i, Eigen::Vector2d* r,
-                Eigen::Matrix<double, 2, 6>* J) const {
-    const PoseObservation& o = observations_[i];
-    return mounts_.empty() ? residual.Evaluate(o.obs, o.p_w, r, J)
-                           : residual.Evaluate(o.obs, mounts_[i], o.p_w, r, J);
-  }
-
-  PoseOnlyResidual residual_;
-  const std::vector<PoseObservation>& observations_;
-  std::vector<PoseOnlyResidual::Mount> mounts_;  // per observation; empty without rolling shutter
-};
-
 // One round of Levenberg-Marquardt from `pose` (updated in place). Returns true when it stopped
 // on a convergence test rather than on the iteration cap.
-bool RunRound(const PoseProblem& problem, const std::vector<bool>& active, bool huber, double delta,
-              int iterations, double* pose) {
+bool RunRound(const PoseVisualProblem& problem, const std::vector<bool>& active, bool huber,
+              double delta, int iterations, double* pose) {
   const PoseManifold manifold;
-  Linearization lin = problem.Linearize(pose, active, huber, delta);
+  PoseLinearization lin = problem.Linearize(pose, active, huber, delta);
   double lambda = kInitialLambda;
   double trial[7];
   for (int it = 0; it < iterations; ++it) {
@@ -144,7 +45,7 @@ bool RunRound(const PoseProblem& problem, const std::vector<bool>& active, bool 
     const Vector6d dx = A.ldlt().solve(-lin.g);
     if (!dx.allFinite()) return false;
     manifold.Plus(pose, dx.data(), trial);
-    const Linearization next = problem.Linearize(trial, active, huber, delta);
+    const PoseLinearization next = problem.Linearize(trial, active, huber, delta);
     if (next.cost < lin.cost) {
       const double decrease = lin.cost - next.cost;
       std::copy(trial, trial + 7, pose);
@@ -175,7 +76,7 @@ PoseOnlyResult OptimizePose(const camera::Equirectangular& camera, const core::S
     result.inlier.assign(n, false);
     return result;
   }
-  const PoseProblem problem(camera, T_b_c, observations, options.residual);
+  const PoseVisualProblem problem(camera, T_b_c, observations, options.residual);
   const double delta = std::sqrt(options.chi2_threshold);
   double pose[7];
   PoseToBlock(T_w_b_initial, pose);

@@ -145,6 +145,97 @@ TEST(MatchForTriangulation, HonoursTheCandidateLists) {
   EXPECT_TRUE(MatchForTriangulation(v.set0, All(v.set0), v.set1, {}, v.T_c1_c0, {}).empty());
 }
 
+// The gate of MatchForTriangulation as its contract states it, tested on every pair: the
+// reference its azimuth index must reproduce exactly.
+std::vector<feature::Match> MatchForTriangulationEveryPair(const feature::FeatureSet& set0,
+                                                           const feature::FeatureSet& set1,
+                                                           const core::SE3& T_c1_c0,
+                                                           const TriangulationMatchOptions& o) {
+  std::vector<feature::Match> matches;
+  const Eigen::Vector3d t_hat = T_c1_c0.translation().normalized();
+  for (int i0 = 0; i0 < set0.size(); ++i0) {
+    const Eigen::Vector3d f0 = T_c1_c0.rotation() * set0.keypoints[i0].bearing_c.normalized();
+    const Eigen::Vector3d n = t_hat.cross(f0).normalized();
+    float best = 1e9f, second = 1e9f;
+    int best_j = -1;
+    for (int j = 0; j < set1.size(); ++j) {
+      const Eigen::Vector3d f1 = set1.keypoints[j].bearing_c.normalized();
+      const double s =
+          std::sin(o.max_epipolar_angle_rad * std::pow(o.scale_factor, set1.keypoints[j].level));
+      if (std::abs(f1.dot(n)) > s || f1.dot(n.cross(t_hat)) < -s || f1.dot(f0.cross(n)) < -s) {
+        continue;
+      }
+      const float d = static_cast<float>(
+          cv::norm(set0.descriptors.row(i0), set1.descriptors.row(j), cv::NORM_HAMMING));
+      if (d < best) {
+        second = best;
+        best = d;
+        best_j = j;
+      } else if (d < second) {
+        second = d;
+      }
+    }
+    if (best_j < 0 || best > o.max_hamming || !(o.ratio >= 1.f || best < o.ratio * second)) {
+      continue;
+    }
+    matches.push_back({i0, best_j, best});
+  }
+  std::vector<feature::Match> unique;  // one per keypoint of set1: the closest, then lower i0
+  for (const feature::Match& m : matches) {
+    bool beaten = false;
+    for (const feature::Match& other : matches) {
+      beaten |= other.train == m.train && (other.distance < m.distance ||
+                                           (other.distance == m.distance && other.query < m.query));
+    }
+    if (!beaten) unique.push_back(m);
+  }
+  return unique;
+}
+
+TEST(MatchForTriangulation, FindsExactlyWhatTestingEveryPairFinds) {
+  // Random bearings all over the sphere, random descriptors (so equal distances are common),
+  // no ratio test: every keypoint of set0 with a candidate in its gate yields a match, so any
+  // candidate the azimuth index missed or any tie broken differently shows.
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  auto random_set = [&](int n) {
+    feature::FeatureSet set;
+    set.descriptors = cv::Mat(n, 32, CV_8U);
+    for (int i = 0; i < n; ++i) {
+      feature::Keypoint kp;
+      kp.bearing_c = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+      kp.level = static_cast<int>(rng() % 8);
+      set.keypoints.push_back(kp);
+      for (int c = 0; c < 32; ++c) set.descriptors.at<std::uint8_t>(i, c) = rng() & 0xff;
+    }
+    return set;
+  };
+  const feature::FeatureSet set0 = random_set(400), set1 = random_set(1500);
+  TriangulationMatchOptions options;
+  options.ratio = 1.f;
+  options.max_hamming = 256;
+  const core::SO3 R = RelativePose().so3();
+  // Baselines along and across the index's helper axes, and a general one.
+  for (const Eigen::Vector3d& t :
+       {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0, -2), Eigen::Vector3d(0.5, -0.1, 0.2)}) {
+    const core::SE3 T_c1_c0(R, t);
+    for (double gate_deg : {1.0, 8.0}) {  // 8 deg at level 7 is too wide to index: all tested
+      options.max_epipolar_angle_rad = gate_deg * kDegToRad;
+      const std::vector<feature::Match> fast =
+          MatchForTriangulation(set0, All(set0), set1, All(set1), T_c1_c0, options);
+      const std::vector<feature::Match> reference =
+          MatchForTriangulationEveryPair(set0, set1, T_c1_c0, options);
+      EXPECT_GT(reference.size(), 100u);
+      ASSERT_EQ(fast.size(), reference.size()) << "t " << t.transpose() << " gate " << gate_deg;
+      for (std::size_t k = 0; k < fast.size(); ++k) {
+        EXPECT_EQ(fast[k].query, reference[k].query);
+        EXPECT_EQ(fast[k].train, reference[k].train);
+        EXPECT_EQ(fast[k].distance, reference[k].distance);
+      }
+    }
+  }
+}
+
 // --- Probation of recent landmarks ---
 
 std::unique_ptr<map::Keyframe> TinyKeyframe() {
