@@ -33,11 +33,16 @@ Eigen::Matrix<double, 3, 2> TangentBasis(const Eigen::Vector3d& b) {
 
 ErpResidual TangentResidual(const Equirectangular& camera, const Eigen::Vector3d& b_obs,
                             const Eigen::Vector3d& p_c, bool with_jacobian) {
+  return TangentResidual(camera, b_obs, TangentBasis(b_obs), p_c, with_jacobian);
+}
+
+ErpResidual TangentResidual(const Equirectangular& camera, const Eigen::Vector3d& b_obs,
+                            const Eigen::Matrix<double, 3, 2>& E, const Eigen::Vector3d& p_c,
+                            bool with_jacobian) {
   ErpResidual out;
   const double depth = b_obs.dot(p_c);
   // Behind the tangent plane the gnomonic projection folds over; such a match is an outlier.
   if (!(depth > 1e-9 * p_c.norm())) return out;
-  const Eigen::Matrix<double, 3, 2> E = TangentBasis(b_obs);
   const double f = camera.PixelsPerRadian();
   const Eigen::Vector2d n = E.transpose() * p_c;
   // Residual observed - predicted: the observation sits at the tangent origin.

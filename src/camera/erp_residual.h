@@ -32,6 +32,11 @@ ErpResidual PixelResidual(const Equirectangular& camera, const Eigen::Vector2d& 
                           const Eigen::Vector3d& p_c, bool with_jacobian);
 ErpResidual TangentResidual(const Equirectangular& camera, const Eigen::Vector3d& b_obs,
                             const Eigen::Vector3d& p_c, bool with_jacobian);
+/// The same with E = TangentBasis(b_obs) formed beforehand, for a solver that evaluates one
+/// observation at many poses; bit for bit the same result.
+ErpResidual TangentResidual(const Equirectangular& camera, const Eigen::Vector3d& b_obs,
+                            const Eigen::Matrix<double, 3, 2>& E, const Eigen::Vector3d& p_c,
+                            bool with_jacobian);
 
 /// Orthonormal tangent basis at unit bearing b: columns east (increasing u) and south
 /// (increasing v) where those are defined; a fixed pair on the polar axis.

@@ -19,27 +19,31 @@ void PoseOnlyResidual::SetPose(const core::SE3& T_w_b) {
 }
 
 PoseOnlyResidual::Mount PoseOnlyResidual::MountOf(const ErpObservation& obs) const {
-  if (!HasRollingShutter(obs)) return {R_c_b_, t_c_b_};
+  const Eigen::Matrix<double, 3, 2> E = kind_ == camera::ResidualKind::kTangent
+                                            ? camera::TangentBasis(obs.bearing_c)
+                                            : Eigen::Matrix<double, 3, 2>::Zero();
+  if (!HasRollingShutter(obs)) return {R_c_b_, t_c_b_, E};
   // T_c_b T_r_b: p_c = R_c_b (R_b_r^T (p_b - t_b_r)) + t_c_b.
   const core::SE3 T_b_r = RowOffset(obs);
   const Eigen::Matrix3d R_c_r = R_c_b_ * T_b_r.rotation().transpose();
-  return {R_c_r, t_c_b_ - R_c_r * T_b_r.translation()};
+  return {R_c_r, t_c_b_ - R_c_r * T_b_r.translation(), E};
 }
 
 bool PoseOnlyResidual::Evaluate(const ErpObservation& obs, const Eigen::Vector3d& p_w,
                                 Eigen::Vector2d* r, Eigen::Matrix<double, 2, 6>* J) const {
-  if (!HasRollingShutter(obs)) return EvaluateThrough(R_c_b_, t_c_b_, obs, p_w, r, J);
+  if (!HasRollingShutter(obs)) return EvaluateThrough(R_c_b_, t_c_b_, nullptr, obs, p_w, r, J);
   const Mount mount = MountOf(obs);
-  return EvaluateThrough(mount.R_c_b, mount.t_c_b, obs, p_w, r, J);
+  return EvaluateThrough(mount.R_c_b, mount.t_c_b, &mount.tangent_basis, obs, p_w, r, J);
 }
 
 bool PoseOnlyResidual::Evaluate(const ErpObservation& obs, const Mount& mount,
                                 const Eigen::Vector3d& p_w, Eigen::Vector2d* r,
                                 Eigen::Matrix<double, 2, 6>* J) const {
-  return EvaluateThrough(mount.R_c_b, mount.t_c_b, obs, p_w, r, J);
+  return EvaluateThrough(mount.R_c_b, mount.t_c_b, &mount.tangent_basis, obs, p_w, r, J);
 }
 
 bool PoseOnlyResidual::EvaluateThrough(const Eigen::Matrix3d& R_c_b, const Eigen::Vector3d& t_c_b,
+                                       const Eigen::Matrix<double, 3, 2>* tangent_basis,
                                        const ErpObservation& obs, const Eigen::Vector3d& p_w,
                                        Eigen::Vector2d* r, Eigen::Matrix<double, 2, 6>* J) const {
   // R_c_b, t_c_b: the mount, or under a rolling shutter the row's (MountOf); either way a
@@ -60,7 +64,10 @@ bool PoseOnlyResidual::EvaluateThrough(const Eigen::Matrix3d& R_c_b, const Eigen
   const camera::ErpResidual res =
       kind_ == camera::ResidualKind::kPixel
           ? camera::PixelResidual(*camera_, obs.uv, p_c, with_jacobian)
-          : camera::TangentResidual(*camera_, obs.bearing_c, p_c, with_jacobian);
+          : (tangent_basis != nullptr
+                 ? camera::TangentResidual(*camera_, obs.bearing_c, *tangent_basis, p_c,
+                                           with_jacobian)
+                 : camera::TangentResidual(*camera_, obs.bearing_c, p_c, with_jacobian));
   if (!res.valid) return false;
   *r = obs.sigma * res.r;
   if (!with_jacobian) return true;

@@ -30,11 +30,13 @@ class PoseOnlyResidual {
 
   /// The transform from the frame's body to the camera an observation is predicted through:
   /// the mount T_c_b, or T_c_b T_b_r^-1 with a rolling-shutter term (T_b_r = RowOffset(obs),
-  /// constant). It does not depend on the pose, so a solver that evaluates the same observation
-  /// at many poses forms it once (it costs an Exp) and passes it to the overload below.
+  /// constant), and the tangent basis of its bearing (kTangent). They do not depend on the
+  /// pose, so a solver that evaluates the same observation at many poses forms them once (an
+  /// Exp, two normalisations) and passes them to the overload below.
   struct Mount {
     Eigen::Matrix3d R_c_b;
     Eigen::Vector3d t_c_b;
+    Eigen::Matrix<double, 3, 2> tangent_basis;
   };
   Mount MountOf(const ErpObservation& obs) const;
 
@@ -43,8 +45,10 @@ class PoseOnlyResidual {
                 Eigen::Vector2d* r, Eigen::Matrix<double, 2, 6>* J) const;
 
  private:
+  /// tangent_basis: TangentBasis(obs.bearing_c) formed beforehand, or null.
   bool EvaluateThrough(const Eigen::Matrix3d& R_c_b, const Eigen::Vector3d& t_c_b,
-                       const ErpObservation& obs, const Eigen::Vector3d& p_w, Eigen::Vector2d* r,
+                       const Eigen::Matrix<double, 3, 2>* tangent_basis, const ErpObservation& obs,
+                       const Eigen::Vector3d& p_w, Eigen::Vector2d* r,
                        Eigen::Matrix<double, 2, 6>* J) const;
 
   const camera::Equirectangular* camera_;

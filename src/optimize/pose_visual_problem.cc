@@ -6,7 +6,6 @@
 
 #include "optimize/pose_manifold.h"
 #include "optimize/pose_only.h"
-#include "optimize/rolling_shutter.h"
 
 namespace panoair::optimize {
 
@@ -26,16 +25,10 @@ PoseVisualProblem::PoseVisualProblem(const camera::Equirectangular& camera, cons
                                      const std::vector<PoseObservation>& observations,
                                      camera::ResidualKind kind)
     : residual_(camera, T_b_c, kind), observations_(observations) {
-  // A rolling-shutter observation's mount costs an Exp to form and does not change with the
-  // pose: formed once here rather than at each of the solver's evaluations. Without any, the
-  // plain Evaluate keeps the global-shutter path and its memory traffic as they were.
-  const bool rolling =
-      std::any_of(observations.begin(), observations.end(),
-                  [](const PoseObservation& o) { return HasRollingShutter(o.obs); });
-  if (rolling) {
-    mounts_.reserve(observations.size());
-    for (const PoseObservation& o : observations) mounts_.push_back(residual_.MountOf(o.obs));
-  }
+  // An observation's mount (an Exp under a rolling shutter) and tangent basis do not change
+  // with the pose: formed once here rather than at each of the solver's evaluations.
+  mounts_.reserve(observations.size());
+  for (const PoseObservation& o : observations) mounts_.push_back(residual_.MountOf(o.obs));
 }
 
 PoseLinearization PoseVisualProblem::Linearize(const double* pose, const std::vector<bool>& active,
@@ -83,8 +76,7 @@ void PoseVisualProblem::Chi2(const double* pose, std::vector<double>* chi2) cons
 bool PoseVisualProblem::Evaluate(const PoseOnlyResidual& residual, std::size_t i,
                                  Eigen::Vector2d* r, Eigen::Matrix<double, 2, 6>* J) const {
   const PoseObservation& o = observations_[i];
-  return mounts_.empty() ? residual.Evaluate(o.obs, o.p_w, r, J)
-                         : residual.Evaluate(o.obs, mounts_[i], o.p_w, r, J);
+  return residual.Evaluate(o.obs, mounts_[i], o.p_w, r, J);
 }
 
 }  // namespace panoair::optimize

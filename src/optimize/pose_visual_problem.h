@@ -50,7 +50,7 @@ class PoseVisualProblem {
 
   PoseOnlyResidual residual_;
   const std::vector<PoseObservation>& observations_;
-  std::vector<PoseOnlyResidual::Mount> mounts_;  // per observation; empty without rolling shutter
+  std::vector<PoseOnlyResidual::Mount> mounts_;  // per observation
 };
 
 }  // namespace panoair::optimize

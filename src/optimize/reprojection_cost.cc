@@ -23,6 +23,8 @@ ReprojectionCost::ReprojectionCost(const camera::Equirectangular* camera, const 
   // through T_c_b T_b_r^-1 and Evaluate's Jacobians hold as they are. Composed only under a
   // rolling shutter, so that a global-shutter observation keeps its arithmetic bit for bit.
   if (HasRollingShutter(obs_)) T_c_b_ = T_c_b_ * RowOffset(obs_).Inverse();
+  if (kind_ == camera::ResidualKind::kTangent)
+    tangent_basis_ = camera::TangentBasis(obs_.bearing_c);
 }
 
 bool ReprojectionCost::Evaluate(double const* const* parameters, double* residuals,
@@ -33,7 +35,10 @@ bool ReprojectionCost::Evaluate(double const* const* parameters, double* residua
   const Eigen::Vector3d p_b = R_b_w * (p_w - T_w_b.translation());
   const Eigen::Vector3d p_c = T_c_b_ * p_b;
   const bool want_jacobian = jacobians != nullptr;
-  const camera::ErpResidual res = Residual(*camera_, obs_, kind_, p_c, want_jacobian);
+  const camera::ErpResidual res =
+      kind_ == camera::ResidualKind::kPixel
+          ? camera::PixelResidual(*camera_, obs_.uv, p_c, want_jacobian)
+          : camera::TangentResidual(*camera_, obs_.bearing_c, tangent_basis_, p_c, want_jacobian);
   Eigen::Map<Eigen::Vector2d> r(residuals);
   // A landmark on the polar axis (kPixel) or behind the observed bearing's tangent plane
   // (kTangent) has no residual. Reporting it as zero would be a free fall into a false

@@ -49,6 +49,8 @@ class ReprojectionCost final : public ceres::SizedCostFunction<2, 7, 3> {
   core::SE3 T_c_b_;  // the mount, times T_b_r^-1 under a rolling-shutter term
   ErpObservation obs_;
   camera::ResidualKind kind_;
+  // kTangent: TangentBasis(obs_.bearing_c), formed once for the solver's many evaluations.
+  Eigen::Matrix<double, 3, 2> tangent_basis_ = Eigen::Matrix<double, 3, 2>::Zero();
 };
 
 /// The same residual with the landmark held fixed (pose-only optimisation in tracking).

@@ -96,29 +96,30 @@ void System::OnKeyframeMapped() {
   RunInertialUpdate(/*concurrent=*/true);
 }
 
-std::unique_lock<std::mutex> System::LockFrames(bool concurrent) {
-  return concurrent ? std::unique_lock(frame_mutex_) : std::unique_lock<std::mutex>();
-}
-
 void System::RunInertialUpdate(bool concurrent) {
   // Local mapping is not running: this is its thread, or it is inline. Tracking may run
   // meanwhile (concurrent): it sees the map's keyframes move as after a local BA, but every
   // change of the map's frame happens between two of its frames (frame_mutex_).
   const auto start = std::chrono::steady_clock::now();
+  // A refinement solves on the visual optimum of the whole map (PrepareRefinement) and its VI
+  // BA bends the map back: a keyframe tracked meanwhile would enter the chain at a pose of the
+  // bent map, or stay behind at one of the unbent map (threaded 60 s runs: refinement scales
+  // 1.73, 0.81, 0.68, and a lost track). So tracking waits for the whole of a refinement and
+  // of the VI BA that starts the visual-inertial phase, as it did when these ran on its own
+  // thread; the provisional estimates, one per keyframe, let it run but for their transform.
+  std::unique_lock<std::mutex> frames;
+  if (concurrent && vi_initializer_->initialized()) frames = std::unique_lock(frame_mutex_);
   const bool unbent =
       vi_initializer_->PrepareRefinement(*map_, camera_, options_.mapping.ba.residual);
   const double visual_ba_ms = MsSince(start);
   const auto solve_start = std::chrono::steady_clock::now();
   const std::optional<MapTransform> transform = vi_initializer_->Solve(*map_);
   const double solve_ms = MsSince(solve_start);
-  {
-    std::unique_lock frames = LockFrames(concurrent);
-    if (unbent) stats_.imu_visual_ba_ms.push_back(visual_ba_ms);
-    stats_.imu_solve_ms.push_back(solve_ms);
-    stats_.imu_init_attempts = vi_initializer_->attempts();
-  }
+  if (concurrent && !frames.owns_lock()) frames = std::unique_lock(frame_mutex_);
+  if (unbent) stats_.imu_visual_ba_ms.push_back(visual_ba_ms);
+  stats_.imu_solve_ms.push_back(solve_ms);
+  stats_.imu_init_attempts = vi_initializer_->attempts();
   if (transform) {
-    std::unique_lock frames = LockFrames(concurrent);
     {
       std::unique_lock lock(map_->mutex());
       vi_initializer_->Apply(*transform, map_.get());
@@ -127,8 +128,9 @@ void System::RunInertialUpdate(bool concurrent) {
     RecordTransform(*transform);
   }
   // After a failed refinement the visual BA's map needs the VI BA's velocities and biases back.
-  if (vi_initializer_->initialized() && (transform || unbent)) FullViBundleAdjustment(concurrent);
-  std::unique_lock frames = LockFrames(concurrent);
+  if (vi_initializer_->initialized() && (transform || unbent)) {
+    FullViBundleAdjustment();  // with frames held (or sequential)
+  }
   stats_.imu_update_ms.push_back(MsSince(start));
 }
 
@@ -165,11 +167,10 @@ void System::RecordTransform(const MapTransform& transform) {
   }
 }
 
-void System::FullViBundleAdjustment(bool concurrent) {
+void System::FullViBundleAdjustment() {
   const auto start = std::chrono::steady_clock::now();
   const optimize::ViBAProblem problem = vi_initializer_->SolveFullBundleAdjustment(
       *map_, camera_, g_w_, options_.mapping.ba.residual);
-  std::unique_lock frames = LockFrames(concurrent);
   MapTransform tilt;  // the BA's gravity correction turns the world: frame state follows
   {
     std::unique_lock lock(map_->mutex());

@@ -135,15 +135,15 @@ class System {
   void OnKeyframeMapped();
   /// The IMU initialisation or refinement that is due (visual BA, inertial-only estimate, the
   /// map transformed, full VI BA), with local mapping not running. concurrent: tracking runs
-  /// on another thread, so every change of the map's frame takes frame_mutex_.
+  /// on another thread; it waits (frame_mutex_) for every transform of the map's frame, and
+  /// for the whole of a refinement or of the start of the visual-inertial phase.
   void RunInertialUpdate(bool concurrent);
-  /// frame_mutex_ locked when concurrent, an empty lock otherwise.
-  std::unique_lock<std::mutex> LockFrames(bool concurrent);
   /// The stats and log lines of an applied transform.
   void RecordTransform(const MapTransform& transform);
   void FollowMapTransform(const MapTransform& transform);
-  /// The initialiser's full VI BA, and its gravity correction followed.
-  void FullViBundleAdjustment(bool concurrent);
+  /// The initialiser's full VI BA, and its gravity correction followed; with frame_mutex_
+  /// held when tracking runs on another thread.
+  void FullViBundleAdjustment();
 
   camera::Equirectangular camera_;
   core::SE3 T_b_c_;       ///< the mount the optimisation uses now

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <mutex>
 #include <set>
 #include <shared_mutex>
@@ -411,11 +412,11 @@ int Tracking::TrackLocalMap(Frame* frame) {
     std::shared_lock lock(map_->mutex());
     // Local keyframes: those that see the frame's landmarks, then their best neighbours.
     std::map<map::KeyframeId, int> votes;
-    std::set<map::LandmarkId> matched;
+    std::vector<map::LandmarkId> matched;
     for (std::size_t i = 0; i < frame->landmarks[0].size(); ++i) {
       const map::Landmark* lm = MatchedLandmark(*map_, *frame, i);
       if (lm == nullptr) continue;
-      matched.insert(lm->id);
+      matched.push_back(lm->id);
       for (const auto& [kf, ref] : lm->observations) ++votes[kf];
     }
     if (votes.empty()) return 0;
@@ -436,12 +437,22 @@ int Tracking::TrackLocalMap(Frame* frame) {
         if (static_cast<int>(local_set.size()) >= options_.max_local_keyframes) break;
       }
     }
-    std::set<map::LandmarkId> candidates;
+    // The local keyframes' landmarks not matched yet, ascending by id. Sorted vectors, not
+    // sets: a local map holds ~20 keyframes of ~1000 landmarks each, mostly shared.
+    std::vector<map::LandmarkId> seen;
     for (map::KeyframeId kf : local_set) {
-      for (map::LandmarkId id : map_->LandmarksOf(kf)) {
-        if (!matched.count(id)) candidates.insert(id);
-      }
+      const std::vector<map::LandmarkId> ids = map_->LandmarksOf(kf);
+      seen.insert(seen.end(), ids.begin(), ids.end());
     }
+    std::sort(seen.begin(), seen.end());
+    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+    std::sort(matched.begin(), matched.end());
+    std::vector<map::LandmarkId> candidates;
+    candidates.reserve(seen.size());
+    std::set_difference(seen.begin(), seen.end(), matched.begin(), matched.end(),
+                        std::back_inserter(candidates));
+    queries.reserve(candidates.size());
+    query_landmark.reserve(candidates.size());
     for (map::LandmarkId id : candidates) {
       const map::Landmark* lm = map_->landmark(id);
       if (lm == nullptr || lm->bad || lm->descriptor.empty()) continue;
