@@ -148,7 +148,7 @@ void RunSlam(const RunArgs& args) {
                                          {"fusion", TimingJson(st.fusion_ms)},
                                          {"local_ba", TimingJson(st.local_ba_ms)},
                                          {"culling", TimingJson(st.culling_ms)}};
-  // IMU initialisation attempts and refinements (tracking thread, mapping drained).
+  // IMU initialisation attempts and refinements (mapping thread; inline when sequential).
   if (options.inertial.enabled) {
     j["time_ms"]["imu_update"] = TimingJson(st.imu_update_ms);
     j["time_ms"]["imu_update_parts"] = {{"visual_ba", TimingJson(st.imu_visual_ba_ms)},

@@ -48,8 +48,8 @@ struct SystemStats {
   std::vector<double> extraction_ms, tracking_ms, mapping_ms;
   /// The parts of mapping_ms, per keyframe (culling: recent landmarks and keyframes).
   std::vector<double> triangulation_ms, fusion_ms, local_ba_ms, culling_ms;
-  /// Whole-map work on the tracking thread per initialisation or refinement of the IMU
-  /// (visual global BA, inertial-only estimate, full VI BA).
+  /// Whole-map work per initialisation attempt or refinement of the IMU (visual global BA,
+  /// inertial-only estimate, full VI BA), on the mapping thread (inline when sequential).
   std::vector<double> imu_update_ms;
   /// Its parts: the visual global BA before a refinement, the inertial-only estimate, the
   /// full VI BA (per update that ran it).
