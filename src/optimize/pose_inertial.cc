@@ -19,14 +19,6 @@ using Matrix15d = Eigen::Matrix<double, 15, 15>;
 
 // ORB-SLAM3 drops the robust kernel from the third round on, as in PoseOptimization.
 constexpr int kHuberRounds = 2;
-// As OptimizePose: a round stops when the step is below this (metres, radians, m/s, and bias
-// units) or when an accepted step lowers the cost by less than this fraction (Ceres' default
-// function_tolerance).
-constexpr double kStepTolerance = 1e-7;
-constexpr double kCostTolerance = 1e-6;
-constexpr double kInitialLambda = 1e-4;
-constexpr double kMaxLambda = 1e8;
-
 // The frame's free state; its tangent is [dp, dphi (PoseManifold), dv, dbg, dba].
 struct FrameState {
   std::array<double, 7> pose{};
@@ -141,38 +133,6 @@ class PoseInertialProblem {
   PoseManifold manifold_;
 };
 
-// One round of Levenberg-Marquardt from `state` (updated in place), as OptimizePose's rounds.
-// Returns true when it stopped on a convergence test rather than on the iteration cap.
-bool RunRound(const PoseInertialProblem& problem, const std::vector<bool>& active, bool huber,
-              double delta, int iterations, FrameState* state) {
-  Linearization lin = problem.Linearize(*state, active, huber, delta);
-  if (!std::isfinite(lin.cost)) return false;
-  double lambda = kInitialLambda;
-  for (int it = 0; it < iterations; ++it) {
-    Matrix15d A = lin.H;
-    // Marquardt's scaling by the diagonal keeps the units comparable; the floor keeps A
-    // positive definite when a direction is unobserved.
-    A.diagonal() += lambda * lin.H.diagonal().cwiseMax(1e-12);
-    const Vector15d dx = A.ldlt().solve(-lin.g);
-    if (!dx.allFinite()) return false;
-    const FrameState trial = problem.Retract(*state, dx);
-    const Linearization next = problem.Linearize(trial, active, huber, delta);
-    if (next.cost < lin.cost) {
-      const double decrease = lin.cost - next.cost;
-      *state = trial;
-      const bool small_cost = decrease <= kCostTolerance * lin.cost;
-      lin = next;
-      lambda = std::max(lambda * 0.1, 1e-12);
-      if (dx.norm() < kStepTolerance || small_cost) return true;
-    } else {
-      if (dx.norm() < kStepTolerance) return true;  // at the minimum to rounding
-      lambda *= 10.0;
-      if (lambda > kMaxLambda) return true;  // no descent left: a (local) minimum
-    }
-  }
-  return false;
-}
-
 }  // namespace
 
 PoseInertialResult OptimizePoseInertial(
@@ -205,7 +165,12 @@ PoseInertialResult OptimizePoseInertial(
     // The same problem from the point where the last round converged would only confirm it.
     if (converged && use_huber == previous_huber && active == previous_active) break;
     const FrameState before = frame;
-    converged = RunRound(problem, active, use_huber, delta, options.iterations_per_round, &frame);
+    converged = RunLevenbergMarquardtRound<15>(
+        [&](const FrameState& state) { return problem.Linearize(state, active, use_huber, delta); },
+        [&problem](const FrameState& state, const Vector15d& dx) {
+          return problem.Retract(state, dx);
+        },
+        options.iterations_per_round, &frame);
     if (!frame.AllFinite()) {
       frame = before;
       converged = false;

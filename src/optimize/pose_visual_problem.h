@@ -1,6 +1,9 @@
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "camera/equirectangular.h"
@@ -52,5 +55,47 @@ class PoseVisualProblem {
   const std::vector<PoseObservation>& observations_;
   std::vector<PoseOnlyResidual::Mount> mounts_;  // per observation
 };
+
+/// One round of Levenberg-Marquardt of the pose solvers (OptimizePose's 6 dof,
+/// OptimizePoseInertial's 15) from *state, updated in place. `linearize(state)` returns the
+/// normal equations (members H, g, cost; cost infinite where a residual is undefined) and
+/// `retract(state, dx)` applies a tangent step. Marquardt's damping by the diagonal keeps the
+/// units comparable. A round stops when the step is below 1e-7 (metres, radians: far below
+/// what 0.1 px of noise can resolve) or an accepted step lowers the cost by less than 1e-6 of
+/// it (Ceres' default function_tolerance); the Huber rounds converge only linearly, and their
+/// job is to classify, which needs no more digits. Returns true when it stopped on such a test
+/// rather than on the iteration cap.
+template <int N, typename State, typename Linearize, typename Retract>
+bool RunLevenbergMarquardtRound(const Linearize& linearize, const Retract& retract, int iterations,
+                                State* state) {
+  constexpr double kStepTolerance = 1e-7;
+  constexpr double kCostTolerance = 1e-6;
+  constexpr double kMaxLambda = 1e8;
+  auto lin = linearize(*state);
+  if (!std::isfinite(lin.cost)) return false;
+  double lambda = 1e-4;
+  for (int it = 0; it < iterations; ++it) {
+    Eigen::Matrix<double, N, N> A = lin.H;
+    // The floor keeps A positive definite when a direction is unobserved.
+    A.diagonal() += lambda * lin.H.diagonal().cwiseMax(1e-12);
+    const Eigen::Matrix<double, N, 1> dx = A.ldlt().solve(-lin.g);
+    if (!dx.allFinite()) return false;
+    State trial = retract(*state, dx);
+    auto next = linearize(trial);
+    if (next.cost < lin.cost) {
+      const double decrease = lin.cost - next.cost;
+      *state = trial;
+      const bool small_cost = decrease <= kCostTolerance * lin.cost;
+      lin = next;
+      lambda = std::max(lambda * 0.1, 1e-12);
+      if (dx.norm() < kStepTolerance || small_cost) return true;
+    } else {
+      if (dx.norm() < kStepTolerance) return true;  // at the minimum to rounding
+      lambda *= 10.0;
+      if (lambda > kMaxLambda) return true;  // no descent left: a (local) minimum
+    }
+  }
+  return false;
+}
 
 }  // namespace panoair::optimize

@@ -215,19 +215,14 @@ BAStats ViLocalBundleAdjustment(map::Map& map, map::KeyframeId current,
     std::unique_lock lock(map.mutex());
     ApplyViBAProblem(camera, T_b_c, options, problem, &map, &stats);
     if (options.estimate_gravity) {
-      const core::SO3 R = RealignGravity(problem, g_w, &map);
+      const Eigen::Vector3d estimated =
+          Eigen::Map<const Eigen::Vector3d>(problem.gravity_direction.data()).normalized();
+      const core::SO3 R(Eigen::Quaterniond::FromTwoVectors(estimated, g_w.normalized()));
+      map.ApplyScaledRotation(R, 1.0);
       if (R_new_old != nullptr) *R_new_old = R;
     }
   }
   return stats;
-}
-
-core::SO3 RealignGravity(const ViBAProblem& problem, const Eigen::Vector3d& g_w, map::Map* map) {
-  const Eigen::Vector3d estimated =
-      Eigen::Map<const Eigen::Vector3d>(problem.gravity_direction.data()).normalized();
-  const core::SO3 R(Eigen::Quaterniond::FromTwoVectors(estimated, g_w.normalized()));
-  map->ApplyScaledRotation(R, 1.0);
-  return R;
 }
 
 }  // namespace panoair::optimize

@@ -108,11 +108,6 @@ void ApplyViBAProblem(const camera::Equirectangular& camera, const core::SE3& T_
                       const ViLocalBAOptions& options, const ViBAProblem& problem, map::Map* map,
                       BAStats* stats);
 
-/// After ApplyViBAProblem of a problem solved with options.estimate_gravity: rotates the map
-/// by the minimal rotation that takes the estimated gravity direction onto g_w's
-/// (Map::ApplyScaledRotation(R, 1)) and returns it. The caller holds map->mutex() uniquely.
-core::SO3 RealignGravity(const ViBAProblem& problem, const Eigen::Vector3d& g_w, map::Map* map);
-
 /// Visual-inertial local BA of the window ending at keyframe `current` (see
 /// GatherViBAProblem): per free keyframe pose, velocity, gyro and accel bias (ORB-SLAM3 keeps
 /// one bias per keyframe, linked by bias random-walk residuals); the keyframe before the

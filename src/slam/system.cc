@@ -169,16 +169,14 @@ void System::RecordTransform(const MapTransform& transform) {
 
 void System::FullViBundleAdjustment() {
   const auto start = std::chrono::steady_clock::now();
-  const optimize::ViBAProblem problem = vi_initializer_->SolveFullBundleAdjustment(
-      *map_, camera_, g_w_, options_.mapping.ba.residual);
-  MapTransform tilt;  // the BA's gravity correction turns the world: frame state follows
-  {
-    std::unique_lock lock(map_->mutex());
-    tilt.R_new_old = vi_initializer_->ApplyFullBundleAdjustment(
-        problem, camera_, g_w_, options_.mapping.ba.residual, map_.get());
-  }
+  core::SO3 R_gravity;
+  vi_initializer_->FullBundleAdjustment(*map_, camera_, g_w_, options_.mapping.ba.residual,
+                                        &R_gravity);
+  // The BA's gravity correction turned the world: frame state follows as for a refinement.
+  MapTransform tilt;
+  tilt.R_new_old = R_gravity;
   spdlog::debug("run: the VI BA turned gravity by {:.3f} deg",
-                tilt.R_new_old.Log().norm() * 180.0 / M_PI);
+                R_gravity.Log().norm() * 180.0 / M_PI);
   FollowMapTransform(tilt);
   stats_.imu_vi_ba_ms.push_back(MsSince(start));
 }

@@ -174,7 +174,11 @@ bool ViInitializer::PrepareRefinement(map::Map& map, const camera::Equirectangul
   return true;
 }
 
-optimize::ViLocalBAOptions ViInitializer::FullBAOptions(camera::ResidualKind residual) const {
+optimize::BAStats ViInitializer::FullBundleAdjustment(map::Map& map,
+                                                      const camera::Equirectangular& camera,
+                                                      const Eigen::Vector3d& g_w,
+                                                      camera::ResidualKind residual,
+                                                      core::SO3* R_new_old) const {
   optimize::ViLocalBAOptions ba;
   ba.residual = residual;
   ba.window = options_.full_ba_window;
@@ -182,35 +186,12 @@ optimize::ViLocalBAOptions ViInitializer::FullBAOptions(camera::ResidualKind res
   ba.estimate_gravity = options_.full_ba_gravity;
   ba.visual_noise_px = options_.visual_noise_px;
   ba.line_delay_s = line_delay_s_;
-  return ba;
-}
-
-optimize::ViBAProblem ViInitializer::SolveFullBundleAdjustment(
-    const map::Map& map, const camera::Equirectangular& camera, const Eigen::Vector3d& g_w,
-    camera::ResidualKind residual) const {
-  const optimize::ViLocalBAOptions ba = FullBAOptions(residual);
-  optimize::ViBAProblem problem;
+  map::KeyframeId newest;
   {
     std::shared_lock lock(map.mutex());
-    problem = optimize::GatherViBAProblem(map, map.last_keyframe(), ba);
-    optimize::SetRollingShutterMotion(map, camera.height(), ba.line_delay_s, &problem.visual);
+    newest = map.last_keyframe();
   }
-  if (problem.states.empty()) return problem;
-  optimize::BAStats stats;
-  optimize::SolveViBAProblem(camera, T_b_c_, g_w, ba, &problem, &stats);
-  return problem;
-}
-
-core::SO3 ViInitializer::ApplyFullBundleAdjustment(const optimize::ViBAProblem& problem,
-                                                   const camera::Equirectangular& camera,
-                                                   const Eigen::Vector3d& g_w,
-                                                   camera::ResidualKind residual,
-                                                   map::Map* map) const {
-  if (problem.states.empty() || !problem.visual.solved) return core::SO3();
-  const optimize::ViLocalBAOptions ba = FullBAOptions(residual);
-  optimize::BAStats stats;
-  optimize::ApplyViBAProblem(camera, T_b_c_, ba, problem, map, &stats);
-  return ba.estimate_gravity ? optimize::RealignGravity(problem, g_w, map) : core::SO3();
+  return optimize::ViLocalBundleAdjustment(map, newest, camera, T_b_c_, g_w, ba, R_new_old);
 }
 
 }  // namespace panoair::slam

@@ -112,21 +112,13 @@ class ViInitializer {
   /// IMU initialised. The caller holds map->mutex() uniquely.
   void Apply(const MapTransform& transform, map::Map* map);
 
-  /// The VI BA over the newest full_ba_window keyframes after an Apply, in two halves so that
-  /// the caller can move its own world-frame state with the map's: SolveFullBundleAdjustment
-  /// gathers under the map's shared lock and solves with no lock (the caller must not hold
-  /// map.mutex()); ApplyFullBundleAdjustment writes the result back and, with
-  /// full_ba_gravity, re-estimates the gravity direction and rotates the map so that gravity is
-  /// g_w again. It returns that rotation (the identity otherwise), which the caller's
-  /// world-frame state must follow; the caller holds map->mutex() uniquely.
-  optimize::ViBAProblem SolveFullBundleAdjustment(const map::Map& map,
-                                                  const camera::Equirectangular& camera,
-                                                  const Eigen::Vector3d& g_w,
-                                                  camera::ResidualKind residual) const;
-  core::SO3 ApplyFullBundleAdjustment(const optimize::ViBAProblem& problem,
-                                      const camera::Equirectangular& camera,
-                                      const Eigen::Vector3d& g_w, camera::ResidualKind residual,
-                                      map::Map* map) const;
+  /// The VI BA over the newest full_ba_window keyframes after an Apply (locks itself). With
+  /// full_ba_gravity it re-estimates the gravity direction and rotates the map so that gravity
+  /// is g_w again; *R_new_old (when not null) receives that rotation, which the caller's
+  /// world-frame state must follow.
+  optimize::BAStats FullBundleAdjustment(map::Map& map, const camera::Equirectangular& camera,
+                                         const Eigen::Vector3d& g_w, camera::ResidualKind residual,
+                                         core::SO3* R_new_old = nullptr) const;
 
   /// The visual-inertial phase has started (the map is imu_initialized()).
   bool initialized() const { return initialized_; }
@@ -138,7 +130,6 @@ class ViInitializer {
   void Reset();
 
  private:
-  optimize::ViLocalBAOptions FullBAOptions(camera::ResidualKind residual) const;
   /// The inertial-only estimate with the lever arm of the mount taken into account.
   optimize::InertialInitResult SolveWithLeverArm(
       const std::vector<optimize::InertialInitKeyframe>& chain) const;
