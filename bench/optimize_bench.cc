@@ -184,11 +184,9 @@ BENCHMARK_CAPTURE(BM_LocalBASolve, dense_schur, ceres::DENSE_SCHUR)->Unit(benchm
 BENCHMARK_CAPTURE(BM_LocalBASolve, sparse_schur, ceres::SPARSE_SCHUR)
     ->Unit(benchmark::kMillisecond);
 
-// Where DENSE_SCHUR stops paying: a global BA over a corridor of n keyframes (every one free
-// but the first) whose covisibility thins out along it, so the reduced camera matrix grows
-// sparse. Sets kDenseSchurMaxPoses in ba_problem_solve.cc.
-void BM_GlobalBASolve(benchmark::State& state, ceres::LinearSolverType solver) {
-  const int n = static_cast<int>(state.range(0));
+// A corridor of n keyframes (every one free but the first) whose covisibility thins out along
+// it, so the reduced camera matrix grows sparse; every keyframe and landmark in the problem.
+optimize::BAProblem MakeGlobalBAProblem(int n) {
   optimize::testing::SceneOptions scene_options;
   scene_options.seed = 8;
   optimize::testing::Scene scene =
@@ -203,10 +201,18 @@ void BM_GlobalBASolve(benchmark::State& state, ceres::LinearSolverType solver) {
   for (const auto& [id, kf] : scene.map->keyframes()) keyframes.push_back(id);
   std::vector<map::LandmarkId> landmarks;
   for (const auto& [id, lm] : scene.map->landmarks()) landmarks.push_back(id);
-  const optimize::BAProblem gathered = optimize::GatherBAProblem(*scene.map, keyframes, landmarks);
+  return optimize::GatherBAProblem(*scene.map, keyframes, landmarks);
+}
+
+// Where DENSE_SCHUR stops paying: a global BA over MakeGlobalBAProblem's corridor. Sets
+// kDenseSchurMaxPoses in ba_problem_solve.cc.
+void BM_GlobalBASolve(benchmark::State& state, ceres::LinearSolverType solver) {
+  const int n = static_cast<int>(state.range(0));
+  const optimize::BAProblem gathered = MakeGlobalBAProblem(n);
   optimize::BAProblemOptions options;
   options.linear_solver = solver;
   options.max_iterations = 6;
+  options.num_threads = static_cast<int>(state.range(1));
   optimize::BAStats stats;
   for (auto _ : state) {
     optimize::BAProblem problem = gathered;
@@ -215,15 +221,18 @@ void BM_GlobalBASolve(benchmark::State& state, ceres::LinearSolverType solver) {
   }
   state.counters["residuals"] = stats.residuals;
 }
+
+// Args: keyframes, threads (the refinements' BAs run on every core while tracking waits).
 BENCHMARK_CAPTURE(BM_GlobalBASolve, dense_schur, ceres::DENSE_SCHUR)
-    ->Arg(40)
-    ->Arg(160)
-    ->Arg(320)
+    ->Args({40, 1})
+    ->Args({160, 1})
+    ->Args({320, 1})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_GlobalBASolve, sparse_schur, ceres::SPARSE_SCHUR)
-    ->Arg(40)
-    ->Arg(160)
-    ->Arg(320)
+    ->Args({40, 1})
+    ->Args({160, 1})
+    ->Args({160, 2})
+    ->Args({320, 1})
     ->Unit(benchmark::kMillisecond);
 
 // The whole call: gather under the shared lock, solve, outlier test and write-back under the

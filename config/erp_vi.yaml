@@ -102,7 +102,8 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     # refinement every 10 s up to 75 s). The local VI BA cannot move the scale of a map held
     # by its fixed keyframes; each of these does (60 s loop SE3 ATE 0.67 m with [5, 15]).
     refine_after_s: [5.0, 15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0]
-    refine_visual_ba_iterations: 20  # visual-only global BA before each re-estimate
+    refine_visual_ba_iterations: 20  # visual-only global BA before each re-estimate...
+    refine_visual_ba_hold_scale_sigma: 1.0e-4  # ...holding the metric scale (relative; 0: free)
     refine_min_sigma_ratio: 0.9     # applied only if its scale sigma beats the one in force
     full_ba_window: 200             # keyframes in the VI BA after each (re)initialisation
     full_ba_iterations: 15

@@ -157,16 +157,23 @@ void ApplyBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
   }
 }
 
-BAStats RunBundleAdjustment(map::Map& map, const camera::Equirectangular& camera,
-                            const core::SE3& T_b_c, const BAProblemOptions& options,
-                            const std::function<BAProblem(const map::Map&)>& gather) {
+BAStats RunBundleAdjustment(
+    map::Map& map, const camera::Equirectangular& camera, const core::SE3& T_b_c,
+    const BAProblemOptions& options, const std::function<BAProblem(const map::Map&)>& gather,
+    const std::function<void(BAProblem* problem, ceres::Problem* ceres_problem)>& extra) {
   BAStats stats;
   BAProblem problem;
   {
     std::shared_lock lock(map.mutex());
     problem = gather(map);
   }
-  SolveBAProblem(camera, T_b_c, options, &problem, &stats);
+  ExtraResiduals extra_residuals;
+  if (extra) {
+    extra_residuals = [&](ceres::Problem* ceres_problem, ceres::ParameterBlockOrdering*) {
+      extra(&problem, ceres_problem);
+    };
+  }
+  SolveBAProblem(camera, T_b_c, options, &problem, &stats, extra_residuals);
   if (!problem.solved) return stats;
   {
     std::unique_lock lock(map.mutex());

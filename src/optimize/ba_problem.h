@@ -152,9 +152,11 @@ void ApplyBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
                     BAStats* stats);
 
 /// The three phases with the map's locks: `gather` under a shared lock, the solve with no lock
-/// held, the write-back under a unique lock. The caller must not hold map.mutex().
-BAStats RunBundleAdjustment(map::Map& map, const camera::Equirectangular& camera,
-                            const core::SE3& T_b_c, const BAProblemOptions& options,
-                            const std::function<BAProblem(const map::Map&)>& gather);
+/// held, the write-back under a unique lock. The caller must not hold map.mutex(). `extra`,
+/// when set, adds residuals on the gathered problem's blocks (SolveBAProblem's `extra`).
+BAStats RunBundleAdjustment(
+    map::Map& map, const camera::Equirectangular& camera, const core::SE3& T_b_c,
+    const BAProblemOptions& options, const std::function<BAProblem(const map::Map&)>& gather,
+    const std::function<void(BAProblem* problem, ceres::Problem* ceres_problem)>& extra = {});
 
 }  // namespace panoair::optimize

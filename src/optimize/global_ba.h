@@ -23,10 +23,13 @@ struct GlobalBAOptions {
   /// Rolling shutter: the camera's line delay (s); > 0 predicts each observation with the pose
   /// at its row's time from its keyframe's motion (SetRollingShutterMotion), as local BA does.
   double line_delay_s = 0.0;
+  /// > 0: the scale gauge is held (ScaleAnchorCost, sigma = hold_scale_sigma x the anchor's
+  /// distance): for a map whose scale is known, e.g. metric, that must stay as it is.
+  double hold_scale_sigma = 0.0;
 };
 
-/// All non-bad keyframes and landmarks, the map's first keyframe fixed (the gauge; for a
-/// monocular map the scale stays as the start gives it). Same residuals, Schur solve, outlier
+/// All non-bad keyframes and landmarks, the map's first keyframe fixed (the gauge; the scale
+/// gauge is free unless hold_scale_sigma > 0). Same residuals, Schur solve, outlier
 /// removal and locking as LocalBundleAdjustment; the caller must not hold map.mutex().
 BAStats GlobalBundleAdjustment(map::Map& map, const camera::Equirectangular& camera,
                                const core::SE3& T_b_c, const GlobalBAOptions& options);

@@ -43,6 +43,8 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
     init.Get("full_ba_gravity", &o->init.full_ba_gravity);
     init.GetInRange("refine_min_sigma_ratio", &o->init.refine_min_sigma_ratio, 1e-3, 100.0);
     init.GetInRange("refine_visual_ba_iterations", &o->init.refine_visual_ba_iterations, 0, 1000);
+    init.GetInRange("refine_visual_ba_hold_scale_sigma", &o->init.refine_visual_ba_hold_scale_sigma,
+                    0.0, 1.0);
     init.GetInRange("confirm_max_scale_sigma", &o->init.confirm_max_scale_sigma, 1e-6, 10.0);
     init.Finish();
   }

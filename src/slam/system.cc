@@ -5,7 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <shared_mutex>
 #include <stdexcept>
+#include <thread>
+
+#include "optimize/inertial_init.h"
 
 namespace panoair::slam {
 namespace {
@@ -13,6 +17,19 @@ namespace {
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
+}
+
+// Path length of the map's inertial chain (map units): how much a visual BA rescaled it.
+double ChainLength(const map::Map& map) {
+  std::shared_lock lock(map.mutex());
+  const std::vector<map::KeyframeId> chain = optimize::InertialChain(map);
+  double length = 0;
+  for (std::size_t k = 1; k < chain.size(); ++k) {
+    length += (map.keyframe(chain[k])->T_w_b.translation() -
+               map.keyframe(chain[k - 1])->T_w_b.translation())
+                  .norm();
+  }
+  return length;
 }
 
 }  // namespace
@@ -109,8 +126,17 @@ void System::RunInertialUpdate(bool concurrent) {
   // thread; the provisional estimates, one per keyframe, let it run but for their transform.
   std::unique_lock<std::mutex> frames;
   if (concurrent && vi_initializer_->initialized()) frames = std::unique_lock(frame_mutex_);
-  const bool unbent =
-      vi_initializer_->PrepareRefinement(*map_, camera_, options_.mapping.ba.residual);
+  // Tracking waits for the BAs below (frames held) or runs on this thread (sequential): the
+  // threaded mode gives them every core. One thread keeps the sequential mode reproducible.
+  const int ba_threads =
+      concurrent ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : 1;
+  const double length_before = ChainLength(*map_);
+  const bool unbent = vi_initializer_->PrepareRefinement(
+      *map_, camera_, options_.mapping.ba.residual, frames.owns_lock() ? ba_threads : 1);
+  if (unbent) {
+    spdlog::debug("run: the refinement's visual BA scaled the chain's length by {:.4f}",
+                  ChainLength(*map_) / length_before);
+  }
   const double visual_ba_ms = MsSince(start);
   const auto solve_start = std::chrono::steady_clock::now();
   const std::optional<MapTransform> transform = vi_initializer_->Solve(*map_);
@@ -119,6 +145,10 @@ void System::RunInertialUpdate(bool concurrent) {
   if (unbent) stats_.imu_visual_ba_ms.push_back(visual_ba_ms);
   stats_.imu_solve_ms.push_back(solve_ms);
   stats_.imu_init_attempts = vi_initializer_->attempts();
+  if (const auto& last = vi_initializer_->last_result(); unbent && last) {
+    spdlog::debug("run: refinement: scale {:.4f} (sigma {:.2f} %), {}", last->scale,
+                  100 * last->scale_sigma, transform ? "applied" : "not applied");
+  }
   if (transform) {
     {
       std::unique_lock lock(map_->mutex());
@@ -129,7 +159,7 @@ void System::RunInertialUpdate(bool concurrent) {
   }
   // After a failed refinement the visual BA's map needs the VI BA's velocities and biases back.
   if (vi_initializer_->initialized() && (transform || unbent)) {
-    FullViBundleAdjustment();  // with frames held (or sequential)
+    FullViBundleAdjustment(ba_threads);  // with frames held (or sequential)
   }
   stats_.imu_update_ms.push_back(MsSince(start));
 }
@@ -167,11 +197,11 @@ void System::RecordTransform(const MapTransform& transform) {
   }
 }
 
-void System::FullViBundleAdjustment() {
+void System::FullViBundleAdjustment(int num_threads) {
   const auto start = std::chrono::steady_clock::now();
   core::SO3 R_gravity;
   vi_initializer_->FullBundleAdjustment(*map_, camera_, g_w_, options_.mapping.ba.residual,
-                                        &R_gravity);
+                                        &R_gravity, num_threads);
   // The BA's gravity correction turned the world: frame state follows as for a refinement.
   MapTransform tilt;
   tilt.R_new_old = R_gravity;
@@ -194,6 +224,8 @@ void System::FollowMapTransform(const MapTransform& transform) {
   const core::SE3 S_inv = S.Inverse();
   for (FrameRecord& r : records_) {
     r.T_ref_b = S_inv * core::SE3(r.T_ref_b.so3(), transform.scale * r.T_ref_b.translation()) * S;
+    r.T_next_b =
+        S_inv * core::SE3(r.T_next_b.so3(), transform.scale * r.T_next_b.translation()) * S;
   }
   std::shared_lock lock(map_->mutex());
   const map::Keyframe* newest = map_->keyframe(inertial_tracker_->keyframe());
@@ -273,7 +305,10 @@ TrackingResult System::ProcessImage(std::size_t image_index, core::TimestampNs t
     // The initialisation's reference frame is the map's first keyframe: tracked too.
     std::shared_lock lock(map_->mutex());
     const map::KeyframeId first = map_->first_keyframe();
-    records_.push_back({map_->keyframe(first)->t_ns, first, core::SE3()});
+    FrameRecord record;
+    record.t_ns = record.reference_t_ns = map_->keyframe(first)->t_ns;
+    record.reference = first;
+    records_.push_back(record);
     ++stats_.tracked;
     --stats_.lost;  // it was counted lost when it arrived
   }
@@ -281,9 +316,15 @@ TrackingResult System::ProcessImage(std::size_t image_index, core::TimestampNs t
     ++stats_.tracked;
     FrameRecord record;
     record.t_ns = t_ns;
-    record.reference = frame.reference_keyframe;
+    // Relative to the newest keyframe, the one nearest in time, not to tracking's reference
+    // (the keyframe sharing the most points, often many metres back on a panorama): the
+    // frame follows the corrections of the map where it was, with the shortest lever for
+    // the rotation and scale the IMU initialisation and the BAs change later.
     std::shared_lock lock(map_->mutex());
+    record.reference = map_->last_keyframe();
+    record.reference_t_ns = map_->keyframe(record.reference)->t_ns;
     record.T_ref_b = map_->KeyframePose(record.reference).Inverse() * *result.T_w_b;
+    if (result.new_keyframe) LinkRecordsToNextKeyframe(record.reference);
     records_.push_back(record);
   } else {
     ++stats_.lost;
@@ -294,12 +335,32 @@ TrackingResult System::ProcessImage(std::size_t image_index, core::TimestampNs t
   return result;
 }
 
+void System::LinkRecordsToNextKeyframe(map::KeyframeId next) {
+  const map::Keyframe* kf = map_->keyframe(next);
+  for (std::size_t i = first_record_without_next_; i < records_.size(); ++i) {
+    FrameRecord& r = records_[i];
+    if (r.reference == next || r.reference_t_ns >= kf->t_ns) continue;
+    r.next = next;
+    r.next_t_ns = kf->t_ns;
+    // The frame where the map has it now, relative to the new keyframe as tracked.
+    r.T_next_b = kf->T_w_b.Inverse() * map_->KeyframePose(r.reference) * r.T_ref_b;
+  }
+  first_record_without_next_ = records_.size();
+}
+
+core::SE3 System::RecordPose(const FrameRecord& r) const {
+  const core::SE3 from_reference = map_->KeyframePose(r.reference) * r.T_ref_b;
+  if (r.next == map::kNoId || !(r.next_t_ns > r.reference_t_ns)) return from_reference;
+  const core::SE3 from_next = map_->KeyframePose(r.next) * r.T_next_b;
+  const double alpha = static_cast<double>(r.t_ns - r.reference_t_ns) /
+                       static_cast<double>(r.next_t_ns - r.reference_t_ns);
+  return core::InterpolateDecoupled(from_reference, from_next, alpha);
+}
+
 System::Epoch System::ResolveCurrent() const {
   Epoch epoch;
   std::shared_lock lock(map_->mutex());
-  for (const FrameRecord& r : records_) {
-    epoch.frames.push_back({r.t_ns, map_->KeyframePose(r.reference) * r.T_ref_b});
-  }
+  for (const FrameRecord& r : records_) epoch.frames.push_back({r.t_ns, RecordPose(r)});
   for (const auto& [id, kf] : map_->keyframes()) epoch.keyframes.push_back({kf->t_ns, kf->T_w_b});
   epoch.num_landmarks = map_->num_landmarks();
   return epoch;
@@ -309,6 +370,7 @@ void System::ArchiveAndReset() {
   mapping_stage_->Reset();  // waits for the mapping thread: the map is about to go
   archived_.push_back(ResolveCurrent());
   records_.clear();
+  first_record_without_next_ = 0;
   {
     std::unique_lock lock(map_->mutex());
     map_->Clear();

@@ -112,11 +112,21 @@ class System {
   std::size_t num_landmarks() const;
 
  private:
+  // A tracked frame's pose relative to the keyframes around it in time: the newest keyframe
+  // when it was tracked (reference), and the next one once it exists. Its output pose blends
+  // the two by time, so that it follows the map's later corrections at both ends.
   struct FrameRecord {
     core::TimestampNs t_ns = 0;
     map::KeyframeId reference = map::kNoId;
     core::SE3 T_ref_b;
+    map::KeyframeId next = map::kNoId;
+    core::SE3 T_next_b;
+    core::TimestampNs reference_t_ns = 0;
+    core::TimestampNs next_t_ns = 0;
   };
+  // Records since the newest keyframe get it as their `next` (the caller holds the map lock).
+  void LinkRecordsToNextKeyframe(map::KeyframeId next);
+  core::SE3 RecordPose(const FrameRecord& r) const;  // under the map lock
   struct Epoch {
     std::vector<io::StampedPose> frames;
     std::vector<io::StampedPose> keyframes;
@@ -143,7 +153,7 @@ class System {
   void FollowMapTransform(const MapTransform& transform);
   /// The initialiser's full VI BA, and its gravity correction followed; with frame_mutex_
   /// held when tracking runs on another thread.
-  void FullViBundleAdjustment();
+  void FullViBundleAdjustment(int num_threads);
 
   camera::Equirectangular camera_;
   core::SE3 T_b_c_;       ///< the mount the optimisation uses now
@@ -163,6 +173,7 @@ class System {
   std::unique_ptr<MappingStage> mapping_stage_;  // after local_mapping_: stopped before it
   std::unique_ptr<Tracking> tracking_;
   std::vector<FrameRecord> records_;
+  std::size_t first_record_without_next_ = 0;
   std::vector<Epoch> archived_;
   /// Held by tracking for each frame (Track and its record) and by the mapping thread while it
   /// moves the map into a new frame and the state below follows (FollowMapTransform), so that

@@ -21,6 +21,9 @@ void ViInitializerOptions::Check() const {
   if (refine_visual_ba_iterations < 0) {
     throw std::invalid_argument("inertial.init.refine_visual_ba_iterations must be >= 0");
   }
+  if (!(refine_visual_ba_hold_scale_sigma >= 0)) {
+    throw std::invalid_argument("inertial.init.refine_visual_ba_hold_scale_sigma must be >= 0");
+  }
   if (!(refine_min_sigma_ratio > 0)) {
     throw std::invalid_argument("inertial.init.refine_min_sigma_ratio must be positive");
   }
@@ -164,12 +167,14 @@ void ViInitializer::Apply(const MapTransform& transform, map::Map* map) {
 }
 
 bool ViInitializer::PrepareRefinement(map::Map& map, const camera::Equirectangular& camera,
-                                      camera::ResidualKind residual) const {
+                                      camera::ResidualKind residual, int num_threads) const {
   if (!initialized_ || options_.refine_visual_ba_iterations <= 0) return false;
   optimize::GlobalBAOptions visual;
   visual.residual = residual;
   visual.max_iterations = options_.refine_visual_ba_iterations;
   visual.line_delay_s = line_delay_s_;
+  visual.num_threads = num_threads;
+  visual.hold_scale_sigma = options_.refine_visual_ba_hold_scale_sigma;
   optimize::GlobalBundleAdjustment(map, camera, T_b_c_, visual);
   return true;
 }
@@ -178,7 +183,7 @@ optimize::BAStats ViInitializer::FullBundleAdjustment(map::Map& map,
                                                       const camera::Equirectangular& camera,
                                                       const Eigen::Vector3d& g_w,
                                                       camera::ResidualKind residual,
-                                                      core::SO3* R_new_old) const {
+                                                      core::SO3* R_new_old, int num_threads) const {
   optimize::ViLocalBAOptions ba;
   ba.residual = residual;
   ba.window = options_.full_ba_window;
@@ -186,6 +191,7 @@ optimize::BAStats ViInitializer::FullBundleAdjustment(map::Map& map,
   ba.estimate_gravity = options_.full_ba_gravity;
   ba.visual_noise_px = options_.visual_noise_px;
   ba.line_delay_s = line_delay_s_;
+  ba.num_threads = num_threads;
   map::KeyframeId newest;
   {
     std::shared_lock lock(map.mutex());

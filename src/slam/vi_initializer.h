@@ -44,6 +44,11 @@ struct ViInitializerOptions {
   /// inertial-only estimate on their poses only confirms them; the visual optimum restores
   /// the poses the estimate needs (the refinement is then solved afresh, like the first).
   int refine_visual_ba_iterations = 20;
+  /// That BA holds the map's scale to this relative sigma (GlobalBAOptions::hold_scale_sigma;
+  /// 0: free). The map is metric by then; a free scale gauge drifted by up to 1.47x in 20
+  /// iterations (threaded seq02, 2 of 7 runs), and the refinement, shrinking it back, left a
+  /// bent map (SE3 ATE 0.64 and 1.40 m).
+  double refine_visual_ba_hold_scale_sigma = 1e-4;
   /// A refinement is applied only when its scale sigma is at most this fraction of the sigma
   /// of the estimate in force: one solved right after the confirmation, on nearly the same
   /// keyframes, would only add its own noise (measured: -2 % of scale at 5 s, threaded runs;
@@ -101,7 +106,7 @@ class ViInitializer {
   /// refine_visual_ba_iterations (locks itself; the caller must not hold map.mutex()).
   /// Returns whether it ran.
   bool PrepareRefinement(map::Map& map, const camera::Equirectangular& camera,
-                         camera::ResidualKind residual) const;
+                         camera::ResidualKind residual, int num_threads = 1) const;
   /// Solves when one is due (first initialisation, or a refinement whose time has come) for
   /// the map as it is; nullopt when none is due or the solver failed (then it is retried on the
   /// next call). The caller must not hold map.mutex().
@@ -118,7 +123,7 @@ class ViInitializer {
   /// world-frame state must follow.
   optimize::BAStats FullBundleAdjustment(map::Map& map, const camera::Equirectangular& camera,
                                          const Eigen::Vector3d& g_w, camera::ResidualKind residual,
-                                         core::SO3* R_new_old = nullptr) const;
+                                         core::SO3* R_new_old = nullptr, int num_threads = 1) const;
 
   /// The visual-inertial phase has started (the map is imu_initialized()).
   bool initialized() const { return initialized_; }

@@ -168,6 +168,46 @@ TEST_P(GlobalBATest, RefinesAWholeMapAndRemovesOutliers) {
   EXPECT_LT(MeanChi2(map, camera, T_b_c, GetParam()), 0.5);
 }
 
+// Distance from the first keyframe to the farthest one: the map's scale about its fixed pose.
+double Spread(const map::Map& map) {
+  const Eigen::Vector3d p0 = map.keyframe(map.first_keyframe())->T_w_b.translation();
+  double spread = 0;
+  for (const auto& [id, kf] : map.keyframes()) {
+    spread = std::max(spread, (kf->T_w_b.translation() - p0).norm());
+  }
+  return spread;
+}
+
+// The refinements' BA on a metric map: landmarks 15 % too far pull a free gauge's scale along
+// (the cost is the same at every scale); hold_scale_sigma keeps it and still fits.
+TEST_P(GlobalBATest, HoldsTheScaleWhenAsked) {
+  const camera::Equirectangular camera(1280, 640);
+  const core::SE3 T_b_c = TestMount();
+  auto run = [&](double hold_scale_sigma) {
+    Scene scene = MakeCorridorScene(camera, T_b_c, 8, 1000, SceneOptions{});
+    map::Map& map = *scene.map;
+    std::mt19937_64 rng(23);
+    for (const auto& [id, kf] : map.keyframes()) {
+      if (id != map.first_keyframe()) PerturbKeyframe(map, id, 0.02, 0.2, rng);
+    }
+    const Eigen::Vector3d p0 = map.keyframe(map.first_keyframe())->T_w_b.translation();
+    for (const auto& [id, lm] : map.landmarks()) {
+      map.mutable_landmark(id)->p_w = p0 + 1.15 * (lm->p_w - p0);
+    }
+    const double before = Spread(map);
+    GlobalBAOptions options;
+    options.residual = GetParam();
+    options.hold_scale_sigma = hold_scale_sigma;
+    GlobalBundleAdjustment(map, camera, T_b_c, options);
+    EXPECT_LT(MeanChi2(map, camera, T_b_c, GetParam()), 0.5);
+    return Spread(map) / before;
+  };
+  const double free_ratio = run(0.0);
+  const double held_ratio = run(1e-4);
+  EXPECT_GT(std::abs(free_ratio - 1.0), 0.02) << "the free gauge did not move: no test";
+  EXPECT_NEAR(held_ratio, 1.0, 1e-3);
+}
+
 INSTANTIATE_TEST_SUITE_P(BothResiduals, GlobalBATest,
                          ::testing::Values(ResidualKind::kPixel, ResidualKind::kTangent),
                          [](const ::testing::TestParamInfo<ResidualKind>& info) {

@@ -24,6 +24,8 @@ TEST(ConfigDefaultsTest, TheViFileShowsTheInertialDefaults) {
   EXPECT_EQ(read.init.refine_after_s, defaults.init.refine_after_s);
   EXPECT_EQ(read.init.refine_min_sigma_ratio, defaults.init.refine_min_sigma_ratio);
   EXPECT_EQ(read.init.refine_visual_ba_iterations, defaults.init.refine_visual_ba_iterations);
+  EXPECT_EQ(read.init.refine_visual_ba_hold_scale_sigma,
+            defaults.init.refine_visual_ba_hold_scale_sigma);
   EXPECT_EQ(read.init.confirm_max_scale_sigma, defaults.init.confirm_max_scale_sigma);
   EXPECT_EQ(read.init.full_ba_window, defaults.init.full_ba_window);
   EXPECT_EQ(read.init.full_ba_iterations, defaults.init.full_ba_iterations);
