@@ -77,6 +77,7 @@ void RunSlam(const RunArgs& args) {
   options.sequential = args.sequential;
   io::SequenceReaderOptions reader_options;
   reader_options.stride = args.stride;
+  reader_options.prefetch_images = 4;  // PNG decoding off the tracking thread
   io::SequenceReader reader(args.sequence, reader_options);
   if (options.inertial.enabled) WarnAboutImuCoverage(reader);
   std::filesystem::create_directories(args.output);

@@ -26,6 +26,8 @@ SequenceReader::SequenceReader(const fs::path& dir, const SequenceReaderOptions&
     : dir_(dir), options_(options) {
   if (options_.stride < 1)
     throw std::invalid_argument("SequenceReaderOptions: stride must be >= 1");
+  if (options_.prefetch_images < 0)
+    throw std::invalid_argument("SequenceReaderOptions: prefetch_images must be >= 0");
   if (!fs::is_directory(dir_)) throw core::InputError(dir_, 0, "sequence folder not found");
   const fs::path camera_yaml = dir_ / "cam0" / "sensor.yaml";
   const fs::path image_csv = dir_ / "cam0" / "data.csv";
@@ -83,7 +85,7 @@ bool SequenceReader::Next(SequenceEvent* event) {
   event->image.t_ns = image_t_ns_[next_image_];
   event->image.path = image_path(next_image_);
   event->image.index = next_image_;
-  event->image.gray = LoadImage(next_image_);
+  event->image.gray = prefetcher_ ? prefetcher_->Take(next_image_) : LoadImage(next_image_);
   next_image_ += static_cast<std::size_t>(options_.stride);
   return true;
 }
@@ -96,6 +98,13 @@ void SequenceReader::SeekToImage(std::size_t index) {
   imu_stream_.emplace(ImuFile());
   pending_imu_.reset();
   next_image_ = index;
+  prefetcher_.reset();  // its thread stops before the next one starts
+  if (options_.prefetch_images > 0) {
+    prefetcher_ = std::make_unique<ImagePrefetcher>(
+        [this](std::size_t i) { return LoadImage(i); }, index,
+        static_cast<std::size_t>(options_.stride), image_t_ns_.size(),
+        static_cast<std::size_t>(options_.prefetch_images));
+  }
   if (index == 0) return;
   const core::TimestampNs previous_image_t_ns = image_t_ns_[index - 1];
   while (true) {

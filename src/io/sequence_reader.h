@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 #include "core/time.h"
 #include "imu/measurement.h"
 #include "io/ground_truth.h"
+#include "io/image_prefetcher.h"
 #include "io/imu_csv.h"
 #include "io/sensor_config.h"
 
@@ -19,6 +21,9 @@ struct SequenceReaderOptions {
   /// Deliver every stride-th image of cam0/data.csv (rows 0, stride, 2 stride, ... counted from
   /// the image sought to); IMU samples are all delivered whatever the stride. Must be >= 1.
   int stride = 1;
+  /// > 0: images are decoded this many ahead on a thread of their own (ImagePrefetcher); the
+  /// events are the same, they only come sooner. 0: each is decoded in Next.
+  int prefetch_images = 0;
 };
 
 /// One image of the sequence, loaded when its event is produced.
@@ -53,6 +58,8 @@ class SequenceReader {
  public:
   explicit SequenceReader(const std::filesystem::path& dir,
                           const SequenceReaderOptions& options = {});
+  SequenceReader(const SequenceReader&) = delete;  // the prefetcher's loader points here
+  SequenceReader& operator=(const SequenceReader&) = delete;
 
   /// The next event; false once both streams are exhausted.
   bool Next(SequenceEvent* event);
@@ -109,6 +116,7 @@ class SequenceReader {
   std::optional<ImuCsvReader> imu_stream_;  ///< empty once the IMU file is exhausted
   std::optional<imu::ImuSample> pending_imu_;
   std::size_t next_image_ = 0;
+  std::unique_ptr<ImagePrefetcher> prefetcher_;  ///< from next_image_ on, with prefetch_images
 
   mutable std::optional<std::vector<GroundTruthState>> ground_truth_;  ///< lazy cache
 };

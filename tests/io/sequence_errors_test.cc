@@ -137,6 +137,20 @@ TEST_F(SequenceErrorsTest, LaterImageOfTheWrongSizeFailsWhenLoaded) {
   EXPECT_EQ(images, 5u);  // images 0..4 came through
 }
 
+// The prefetching reader reports the same error at the same image, not earlier.
+TEST_F(SequenceErrorsTest, LaterImageOfTheWrongSizeFailsWhenReachedWithPrefetching) {
+  cv::imwrite(Png(5).string(), cv::Mat(testing::kHeight, testing::kWidth + 2, CV_8UC1));
+  SequenceReader reader(Dir(), SequenceReaderOptions{.prefetch_images = 3});
+  SequenceEvent event;
+  std::size_t images = 0;
+  const std::string message = InputErrorOf([&] {
+    while (reader.Next(&event)) images += event.is_image();
+  });
+  EXPECT_THAT(message, AllOf(HasSubstr(Png(5).filename().string()),
+                             HasSubstr("expected a 32x16 image"), HasSubstr("found 34x16")));
+  EXPECT_EQ(images, 5u);
+}
+
 TEST_F(SequenceErrorsTest, MissingImageFileNamesTheRow) {
   fs::remove(Png(4));
   EXPECT_THAT(OpenError(), AllOf(HasSubstr("cam0/data.csv:6:"),

@@ -189,6 +189,27 @@ TEST_F(SequenceRoundTripTest, StrideKeepsEveryThirdImageAndAllImu) {
   EXPECT_EQ(imu_count, seq_.imu_samples.size());
 }
 
+// Decoding ahead on another thread changes nothing a reader sees: the same events and pixels
+// at stride 1 and 3, from the start and after seeks back and forth.
+TEST_F(SequenceRoundTripTest, PrefetchingDeliversTheSameEventsAndImages) {
+  for (int stride : {1, 3}) {
+    SequenceReader plain(Dir(), SequenceReaderOptions{.stride = stride});
+    SequenceReader ahead(Dir(), SequenceReaderOptions{.stride = stride, .prefetch_images = 2});
+    for (std::size_t seek : {0u, 4u, 1u, 10u}) {
+      plain.SeekToImage(seek);
+      ahead.SeekToImage(seek);
+      const std::vector<SequenceEvent> expected = ReadAll(&plain);
+      const std::vector<SequenceEvent> got = ReadAll(&ahead);
+      ASSERT_EQ(Signature(got), Signature(expected)) << "stride " << stride << " seek " << seek;
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        if (!got[i].is_image()) continue;
+        EXPECT_EQ(got[i].image.index, expected[i].image.index);
+        EXPECT_TRUE(SameImage(got[i].image.gray, expected[i].image.gray));
+      }
+    }
+  }
+}
+
 TEST_F(SequenceRoundTripTest, SeekGivesTheTailOfAFullRead) {
   SequenceReader reader(Dir());
   const std::vector<SequenceEvent> full = ReadAll(&reader);
