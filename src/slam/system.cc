@@ -118,25 +118,27 @@ void System::RunInertialUpdate(bool concurrent) {
   // meanwhile (concurrent): it sees the map's keyframes move as after a local BA, but every
   // change of the map's frame happens between two of its frames (frame_mutex_).
   const auto start = std::chrono::steady_clock::now();
-  // A refinement solves on the visual optimum of the whole map (PrepareRefinement) and its VI
-  // BA bends the map back: a keyframe tracked meanwhile would enter the chain at a pose of the
-  // bent map, or stay behind at one of the unbent map (threaded 60 s runs: refinement scales
-  // 1.73, 0.81, 0.68, and a lost track). So tracking waits for the whole of a refinement and
-  // of the VI BA that starts the visual-inertial phase, as it did when these ran on its own
-  // thread; the provisional estimates, one per keyframe, let it run but for their transform.
-  std::unique_lock<std::mutex> frames;
-  if (concurrent && vi_initializer_->initialized()) frames = std::unique_lock(frame_mutex_);
-  // Tracking waits for the BAs below (frames held) or runs on this thread (sequential): the
-  // threaded mode gives them every core. One thread keeps the sequential mode reproducible.
-  const int ba_threads =
-      concurrent ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : 1;
+  // A refinement solves on the visual optimum of the whole map (PrepareRefinement), then its
+  // VI BA bends the map back. Tracking runs through the visual BA, which holds the scale and
+  // moves keyframes as a local BA does (a keyframe tracked meanwhile enters the chain a few
+  // centimetres off); it waits for the solve, the transform and the VI BA, which change the
+  // scale, the velocities and the biases it predicts with (threaded 60 s runs, tracking through
+  // those: refinement scales 1.73, 0.81, 0.68, and a lost track). The provisional estimates
+  // before the VI phase let it run but for their transform.
   const double length_before = ChainLength(*map_);
-  const bool unbent = vi_initializer_->PrepareRefinement(
-      *map_, camera_, options_.mapping.ba.residual, frames.owns_lock() ? ba_threads : 1);
+  const bool unbent =
+      vi_initializer_->PrepareRefinement(*map_, camera_, options_.mapping.ba.residual);
   if (unbent) {
     spdlog::debug("run: the refinement's visual BA scaled the chain's length by {:.4f}",
                   ChainLength(*map_) / length_before);
   }
+  std::unique_lock<std::mutex> frames;
+  if (concurrent && vi_initializer_->initialized()) frames = std::unique_lock(frame_mutex_);
+  // Tracking waits for what follows (frames held) or runs on this thread (sequential): the
+  // threaded mode gives the VI BA every core. One thread keeps the sequential mode
+  // reproducible.
+  const int ba_threads =
+      concurrent ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : 1;
   const double visual_ba_ms = MsSince(start);
   const auto solve_start = std::chrono::steady_clock::now();
   const std::optional<MapTransform> transform = vi_initializer_->Solve(*map_);
