@@ -48,7 +48,6 @@ void ImagePrefetcher::Produce(std::size_t index) {
       if (stop_) return;
     }
     Slot slot;
-    slot.index = index;
     try {
       slot.image = loader_(index);
     } catch (...) {

@@ -31,7 +31,6 @@ class ImagePrefetcher {
 
  private:
   struct Slot {
-    std::size_t index = 0;
     cv::Mat image;
     std::exception_ptr error;
   };

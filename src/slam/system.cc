@@ -125,7 +125,7 @@ void System::RunInertialUpdate(bool concurrent) {
   // scale, the velocities and the biases it predicts with (threaded 60 s runs, tracking through
   // those: refinement scales 1.73, 0.81, 0.68, and a lost track). The provisional estimates
   // before the VI phase let it run but for their transform.
-  const double length_before = ChainLength(*map_);
+  const double length_before = vi_initializer_->initialized() ? ChainLength(*map_) : 0.0;
   const bool unbent =
       vi_initializer_->PrepareRefinement(*map_, camera_, options_.mapping.ba.residual);
   if (unbent) {

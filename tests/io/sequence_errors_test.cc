@@ -124,31 +124,21 @@ TEST_F(SequenceErrorsTest, FirstImageOfTheWrongSize) {
                                  HasSubstr("expected a 32x16 image"), HasSubstr("found 64x32")));
 }
 
+// Prefetching (decoding ahead on another thread) reports the same error at the same image.
 TEST_F(SequenceErrorsTest, LaterImageOfTheWrongSizeFailsWhenLoaded) {
   cv::imwrite(Png(5).string(), cv::Mat(testing::kHeight, testing::kWidth + 2, CV_8UC1));
-  SequenceReader reader(Dir());  // only the first image is decoded up front
-  SequenceEvent event;
-  std::size_t images = 0;
-  const std::string message = InputErrorOf([&] {
-    while (reader.Next(&event)) images += event.is_image();
-  });
-  EXPECT_THAT(message, AllOf(HasSubstr(Png(5).filename().string()),
-                             HasSubstr("expected a 32x16 image"), HasSubstr("found 34x16")));
-  EXPECT_EQ(images, 5u);  // images 0..4 came through
-}
-
-// The prefetching reader reports the same error at the same image, not earlier.
-TEST_F(SequenceErrorsTest, LaterImageOfTheWrongSizeFailsWhenReachedWithPrefetching) {
-  cv::imwrite(Png(5).string(), cv::Mat(testing::kHeight, testing::kWidth + 2, CV_8UC1));
-  SequenceReader reader(Dir(), SequenceReaderOptions{.prefetch_images = 3});
-  SequenceEvent event;
-  std::size_t images = 0;
-  const std::string message = InputErrorOf([&] {
-    while (reader.Next(&event)) images += event.is_image();
-  });
-  EXPECT_THAT(message, AllOf(HasSubstr(Png(5).filename().string()),
-                             HasSubstr("expected a 32x16 image"), HasSubstr("found 34x16")));
-  EXPECT_EQ(images, 5u);
+  for (int prefetch : {0, 3}) {
+    SequenceReader reader(Dir(), SequenceReaderOptions{.prefetch_images = prefetch});
+    SequenceEvent event;  // only the first image is decoded up front
+    std::size_t images = 0;
+    const std::string message = InputErrorOf([&] {
+      while (reader.Next(&event)) images += event.is_image();
+    });
+    EXPECT_THAT(message, AllOf(HasSubstr(Png(5).filename().string()),
+                               HasSubstr("expected a 32x16 image"), HasSubstr("found 34x16")))
+        << "prefetch " << prefetch;
+    EXPECT_EQ(images, 5u) << "images 0..4 came through, prefetch " << prefetch;
+  }
 }
 
 TEST_F(SequenceErrorsTest, MissingImageFileNamesTheRow) {
