@@ -8,9 +8,7 @@ double NoiseParams::GyroSampleSigma() const { return gyroscope_noise_density * s
 double NoiseParams::AccelSampleSigma() const {
   return accelerometer_noise_density * std::sqrt(rate_hz);
 }
-double NoiseParams::GyroBiasStepSigma() const {
-  return gyroscope_random_walk / std::sqrt(rate_hz);
-}
+double NoiseParams::GyroBiasStepSigma() const { return gyroscope_random_walk / std::sqrt(rate_hz); }
 double NoiseParams::AccelBiasStepSigma() const {
   return accelerometer_random_walk / std::sqrt(rate_hz);
 }

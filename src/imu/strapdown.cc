@@ -4,8 +4,7 @@
 
 namespace panoair::imu {
 
-StrapdownIntegrator::StrapdownIntegrator(const NavState& initial,
-                                         const Eigen::Vector3d& gravity_w,
+StrapdownIntegrator::StrapdownIntegrator(const NavState& initial, const Eigen::Vector3d& gravity_w,
                                          const Eigen::Vector3d& bias_gyro,
                                          const Eigen::Vector3d& bias_accel)
     : state_(initial), gravity_w_(gravity_w), bias_gyro_(bias_gyro), bias_accel_(bias_accel) {}

@@ -10,10 +10,10 @@ namespace panoair::optimize {
 
 /// Holds the scale gauge of a visual-only BA with one fixed keyframe: the distance from the
 /// fixed keyframe's position to another pose's stays d0 (residual (|p - p_fixed| - d0) /
-/// sigma), on a PoseManifold block. A monocular BA's cost is the same for every scale of the map about its fixed
-/// keyframe, and Levenberg-Marquardt's damping does not hold that direction: the full-map BA
-/// before an IMU refinement grew a metric 60 s map by up to 1.47x (seq02, 3 s hover at the
-/// start), and the refinement had to shrink it back onto a map bent meanwhile.
+/// sigma), on a PoseManifold block. A monocular BA's cost is the same for every scale of the map
+/// about its fixed keyframe, and Levenberg-Marquardt's damping does not hold that direction: the
+/// full-map BA before an IMU refinement grew a metric 60 s map by up to 1.47x (seq02, 3 s hover at
+/// the start), and the refinement had to shrink it back onto a map bent meanwhile.
 class ScaleAnchorCost final : public ceres::SizedCostFunction<1, 7> {
  public:
   /// sigma: the residual's unit (map units), e.g. 1e-4 d0.
