@@ -5,11 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <shared_mutex>
 #include <stdexcept>
 #include <thread>
-
-#include "optimize/inertial_init.h"
 
 namespace panoair::slam {
 namespace {
@@ -17,19 +14,6 @@ namespace {
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
-}
-
-// Path length of the map's inertial chain (map units): how much a visual BA rescaled it.
-double ChainLength(const map::Map& map) {
-  std::shared_lock lock(map.mutex());
-  const std::vector<map::KeyframeId> chain = optimize::InertialChain(map);
-  double length = 0;
-  for (std::size_t k = 1; k < chain.size(); ++k) {
-    length += (map.keyframe(chain[k])->T_w_b.translation() -
-               map.keyframe(chain[k - 1])->T_w_b.translation())
-                  .norm();
-  }
-  return length;
 }
 
 }  // namespace
@@ -125,13 +109,8 @@ void System::RunInertialUpdate(bool concurrent) {
   // scale, the velocities and the biases it predicts with (threaded 60 s runs, tracking through
   // those: refinement scales 1.73, 0.81, 0.68, and a lost track). The provisional estimates
   // before the VI phase let it run but for their transform.
-  const double length_before = vi_initializer_->initialized() ? ChainLength(*map_) : 0.0;
   const bool unbent =
       vi_initializer_->PrepareRefinement(*map_, camera_, options_.mapping.ba.residual);
-  if (unbent) {
-    spdlog::debug("run: the refinement's visual BA scaled the chain's length by {:.4f}",
-                  ChainLength(*map_) / length_before);
-  }
   std::unique_lock<std::mutex> frames;
   if (concurrent && vi_initializer_->initialized()) frames = std::unique_lock(frame_mutex_);
   // Tracking waits for what follows (frames held) or runs on this thread (sequential): the
