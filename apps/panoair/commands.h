@@ -10,6 +10,7 @@ namespace panoair::app {
 void AddEvalCommand(CLI::App& root);
 void AddSimCommand(CLI::App& root);
 void AddDeadReckonCommand(CLI::App& root);
+void AddImuFitCommand(CLI::App& root);
 void AddRunCommand(CLI::App& root);
 
 }  // namespace panoair::app

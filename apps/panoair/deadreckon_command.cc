@@ -6,12 +6,12 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <vector>
 
 #include "apps/panoair/commands.h"
+#include "apps/panoair/ground_truth_at.h"
 #include "core/error.h"
 #include "imu/strapdown.h"
 #include "io/sequence_reader.h"
@@ -25,30 +25,6 @@ struct DeadReckonArgs {
   std::filesystem::path output;
   bool oracle_bias = true;
 };
-
-// Ground truth at t, linearly interpolated between the two rows around it.
-io::GroundTruthState GroundTruthAt(const std::vector<io::GroundTruthState>& gt,
-                                   core::TimestampNs t_ns, const std::filesystem::path& dir) {
-  auto after = std::lower_bound(
-      gt.begin(), gt.end(), t_ns,
-      [](const io::GroundTruthState& s, core::TimestampNs t) { return s.t_ns < t; });
-  if (after == gt.end() || (after == gt.begin() && after->t_ns != t_ns)) {
-    throw core::InputError(
-        dir / "state_groundtruth_estimate0/data.csv", 0,
-        "no ground truth around the first image's time " + io::FormatNsAsSeconds(t_ns) + " s");
-  }
-  if (after->t_ns == t_ns) return *after;
-  const io::GroundTruthState& a = *(after - 1);
-  const io::GroundTruthState& b = *after;
-  const double s = static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
-  io::GroundTruthState out = a;
-  out.t_ns = t_ns;
-  out.T_w_b = core::InterpolateDecoupled(a.T_w_b, b.T_w_b, s);
-  out.v_w = (1 - s) * a.v_w + s * b.v_w;
-  out.bias_gyro = (1 - s) * a.bias_gyro + s * b.bias_gyro;
-  out.bias_accel = (1 - s) * a.bias_accel + s * b.bias_accel;
-  return out;
-}
 
 void RunDeadReckon(const DeadReckonArgs& args) {
   io::SequenceReader reader(args.sequence);

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   panoair::app::AddEvalCommand(root);
   panoair::app::AddSimCommand(root);
   panoair::app::AddDeadReckonCommand(root);
+  panoair::app::AddImuFitCommand(root);
   panoair::app::AddRunCommand(root);
 
   try {

@@ -155,6 +155,7 @@ void RunSlam(const RunArgs& args) {
     j["time_ms"]["imu_update_parts"] = {{"visual_ba", TimingJson(st.imu_visual_ba_ms)},
                                         {"inertial_solve", TimingJson(st.imu_solve_ms)},
                                         {"vi_ba", TimingJson(st.imu_vi_ba_ms)}};
+    j["time_ms"]["final_vi_ba"] = st.final_vi_ba_ms;
   }
   j["stride"] = args.stride;
   j["sensor"] = options.inertial.enabled ? "visual-inertial" : "monocular";
@@ -172,6 +173,7 @@ void RunSlam(const RunArgs& args) {
     imu["bias_gyro"] = {st.bias.gyro.x(), st.bias.gyro.y(), st.bias.gyro.z()};
     imu["bias_accel"] = {st.bias.accel.x(), st.bias.accel.y(), st.bias.accel.z()};
     imu["dead_reckoning_frames"] = st.dead_reckoning_frames;
+    imu["final_vi_ba_keyframes"] = st.final_vi_ba_keyframes;  // 0: none ran
   }
   std::ofstream out(args.output / "stats.json");
   out << j.dump(2) << "\n";

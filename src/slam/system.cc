@@ -221,7 +221,30 @@ System::~System() {
   mapping_stage_.reset();
 }
 
-void System::Finish() { mapping_stage_->Finish(); }
+void System::Finish() {
+  mapping_stage_->Finish();
+  if (finished_) return;
+  finished_ = true;
+  const int iterations = options_.inertial.init.final_ba_iterations;
+  if (!inertial_ || iterations <= 0 || !vi_initializer_->initialized()) return;
+  // Every keyframe, as after a loop closure but without one: the local BAs hold the map's
+  // scale and shape by their fixed keyframes; this lets the whole inertial chain move them.
+  const auto start = std::chrono::steady_clock::now();
+  const int window = static_cast<int>(num_keyframes());
+  const int threads = mapping_stage_->sequential()
+                          ? 1
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::lock_guard frames(frame_mutex_);
+  core::SO3 R_gravity;
+  const optimize::BAStats ba = vi_initializer_->FullBundleAdjustment(
+      *map_, camera_, g_w_, options_.mapping.ba.residual, window, iterations, &R_gravity, threads);
+  stats_.final_vi_ba_keyframes = ba.keyframes;
+  MapTransform tilt;
+  tilt.R_new_old = R_gravity;
+  FollowMapTransform(tilt);
+  stats_.final_vi_ba_ms = MsSince(start);
+  spdlog::info("run: final VI BA over {} keyframes in {:.0f} ms", window, stats_.final_vi_ba_ms);
+}
 
 SystemStats System::stats() const {
   SystemStats stats;

@@ -54,9 +54,12 @@ struct SystemStats {
   /// Its parts: the visual global BA before a refinement, the inertial-only estimate, the
   /// full VI BA (per update that ran it).
   std::vector<double> imu_visual_ba_ms, imu_solve_ms, imu_vi_ba_ms;
-  int keyframes_mapped = 0;  ///< processed by local mapping (not culled while queued)
-  int keyframes_culled = 0;  ///< erased as redundant by local mapping
-  int ba_aborted = 0;        ///< local BAs stopped early by a new keyframe
+  /// The VI BA over every keyframe at Finish (inertial.init.final_ba_iterations; 0: not run).
+  double final_vi_ba_ms = 0;
+  int final_vi_ba_keyframes = 0;  ///< keyframes it optimised (the map's first is held fixed)
+  int keyframes_mapped = 0;       ///< processed by local mapping (not culled while queued)
+  int keyframes_culled = 0;       ///< erased as redundant by local mapping
+  int ba_aborted = 0;             ///< local BAs stopped early by a new keyframe
 
   // Visual-inertial mode.
   bool imu_initialized = false;  ///< the visual-inertial phase started
@@ -160,6 +163,7 @@ class System {
   core::SE3 T_b_c_full_;  ///< the camera's T_b_c with its lever arm
   SystemOptions options_;
   bool inertial_ = false;
+  bool finished_ = false;  ///< Finish() has run its final VI BA (once)
   imu::NoiseParams imu_noise_;
   Eigen::Vector3d g_w_ = Eigen::Vector3d(0, 0, -9.81);
   ImuBuffer imu_buffer_;

@@ -28,6 +28,9 @@ void ViInitializerOptions::Check() const {
     throw std::invalid_argument("inertial.init.refine_min_sigma_ratio must be positive");
   }
   if (full_ba_window < 2) throw std::invalid_argument("inertial.full_ba_window must be >= 2");
+  if (final_ba_iterations < 0) {
+    throw std::invalid_argument("inertial.init.final_ba_iterations must be >= 0");
+  }
   if (full_ba_iterations < 1) {
     throw std::invalid_argument("inertial.full_ba_iterations must be >= 1");
   }
@@ -184,10 +187,20 @@ optimize::BAStats ViInitializer::FullBundleAdjustment(map::Map& map,
                                                       const Eigen::Vector3d& g_w,
                                                       camera::ResidualKind residual,
                                                       core::SO3* R_new_old, int num_threads) const {
+  return FullBundleAdjustment(map, camera, g_w, residual, options_.full_ba_window,
+                              options_.full_ba_iterations, R_new_old, num_threads);
+}
+
+optimize::BAStats ViInitializer::FullBundleAdjustment(map::Map& map,
+                                                      const camera::Equirectangular& camera,
+                                                      const Eigen::Vector3d& g_w,
+                                                      camera::ResidualKind residual, int window,
+                                                      int iterations, core::SO3* R_new_old,
+                                                      int num_threads) const {
   optimize::ViLocalBAOptions ba;
   ba.residual = residual;
-  ba.window = options_.full_ba_window;
-  ba.max_iterations = options_.full_ba_iterations;
+  ba.window = window;
+  ba.max_iterations = iterations;
   ba.estimate_gravity = options_.full_ba_gravity;
   ba.visual_noise_px = options_.visual_noise_px;
   ba.line_delay_s = line_delay_s_;

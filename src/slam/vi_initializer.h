@@ -57,6 +57,9 @@ struct ViInitializerOptions {
   /// Keyframes in the full VI BA that follows an initialisation or a refinement.
   int full_ba_window = 200;
   int full_ba_iterations = 15;
+  /// Iterations of a VI BA over every keyframe of the map once the run ends (System::Finish;
+  /// 0: none).
+  int final_ba_iterations = 0;
   /// The full VI BA estimates the gravity direction with the map (see
   /// optimize::ViLocalBAOptions::estimate_gravity).
   bool full_ba_gravity = true;
@@ -124,6 +127,11 @@ class ViInitializer {
   optimize::BAStats FullBundleAdjustment(map::Map& map, const camera::Equirectangular& camera,
                                          const Eigen::Vector3d& g_w, camera::ResidualKind residual,
                                          core::SO3* R_new_old = nullptr, int num_threads = 1) const;
+  /// The same over a `window` of the newest keyframes and `iterations`.
+  optimize::BAStats FullBundleAdjustment(map::Map& map, const camera::Equirectangular& camera,
+                                         const Eigen::Vector3d& g_w, camera::ResidualKind residual,
+                                         int window, int iterations, core::SO3* R_new_old,
+                                         int num_threads) const;
 
   /// The visual-inertial phase has started (the map is imu_initialized()).
   bool initialized() const { return initialized_; }

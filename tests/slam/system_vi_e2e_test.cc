@@ -43,12 +43,15 @@ class SystemViE2E : public ::testing::Test {
 fs::path* SystemViE2E::dir_ = nullptr;
 
 // The whole check, for local mapping inline (sequential) or on its own thread, where the IMU
-// initialisation and refinements run too while tracking goes on.
-void ExpectMetricGravityAlignedRun(const fs::path& dir, bool sequential) {
+// initialisation and refinements run too while tracking goes on; optionally with the VI BA over
+// the whole map at the end (inertial.init.final_ba_iterations). Returns the SE3 ATE (m).
+double ExpectMetricGravityAlignedRun(const fs::path& dir, bool sequential,
+                                     int final_ba_iterations = 0) {
   io::SequenceReader reader(dir);
   SystemOptions options = LoadSystemOptions(fs::path(PANOAIR_SOURCE_DIR) / "config/erp_vi.yaml");
-  ASSERT_TRUE(options.inertial.enabled);
+  EXPECT_TRUE(options.inertial.enabled);
   options.sequential = sequential;
+  options.inertial.init.final_ba_iterations = final_ba_iterations;
   System system(reader.camera(), reader.imu(), options);
   FeedSequence(&reader, &system, true, 0);
   system.Finish();
@@ -57,7 +60,14 @@ void ExpectMetricGravityAlignedRun(const fs::path& dir, bool sequential) {
 
   EXPECT_EQ(stats.initialisations, 1) << "tracking was lost and restarted";
   EXPECT_GE(stats.tracked, stats.frames - 15);
-  ASSERT_TRUE(stats.imu_initialized);
+  EXPECT_EQ(stats.final_vi_ba_ms > 0, final_ba_iterations > 0);
+  if (final_ba_iterations > 0) {  // every keyframe but the map's first, which holds the gauge
+    EXPECT_EQ(stats.final_vi_ba_keyframes + 1, static_cast<int>(system.num_keyframes()));
+  }
+  if (!stats.imu_initialized) {
+    ADD_FAILURE() << "the IMU was not initialised";
+    return 1e9;
+  }
   EXPECT_LE(stats.imu_init_time_s, 3.0);
   EXPECT_GE(stats.imu_confirm_time_s, stats.imu_init_time_s);
   EXPECT_LE(stats.imu_confirm_scale_sigma, options.inertial.init.confirm_max_scale_sigma);
@@ -82,7 +92,10 @@ void ExpectMetricGravityAlignedRun(const fs::path& dir, bool sequential) {
 
   // Gravity-aligned: the estimated world's z is up. Over the flight the body's z axis stays
   // within a few degrees of the true one after a yaw-only alignment; compare its tilt.
-  ASSERT_FALSE(frames.empty());
+  if (frames.empty()) {
+    ADD_FAILURE() << "no trajectory";
+    return 1e9;
+  }
   const Eigen::Vector3d z_body_w = frames.back().T_w_b.so3() * Eigen::Vector3d::UnitZ();
   const io::GroundTruthState* last_gt = &reader.ground_truth().front();
   for (const io::GroundTruthState& s : reader.ground_truth()) {
@@ -92,10 +105,20 @@ void ExpectMetricGravityAlignedRun(const fs::path& dir, bool sequential) {
   const double tilt_est = std::acos(std::min(1.0, z_body_w.z()));
   const double tilt_gt = std::acos(std::min(1.0, z_body_gt.z()));
   EXPECT_NEAR(tilt_est, tilt_gt, 2.0 * 3.14159265358979 / 180.0);
+  return metric.ate.rmse;
 }
 
 TEST_F(SystemViE2E, InitialisesTheImuAndEstimatesAMetricGravityAlignedTrajectory) {
   ExpectMetricGravityAlignedRun(*dir_, /*sequential=*/true);
+}
+
+// The VI BA over every keyframe once the run ends leaves the trajectory metric and no worse
+// than without (on this 6 s flight the online VI BAs have already converged: it barely moves).
+TEST_F(SystemViE2E, AFinalViBundleAdjustmentOverTheWholeMapKeepsItMetric) {
+  const double online = ExpectMetricGravityAlignedRun(*dir_, /*sequential=*/true);
+  const double final_ba = ExpectMetricGravityAlignedRun(*dir_, /*sequential=*/true, 20);
+  std::cout << "SE3 ATE online " << online << " m, after the final VI BA " << final_ba << " m\n";
+  EXPECT_LT(final_ba, 1.1 * online);
 }
 
 TEST_F(SystemViE2E, DoesTheSameWithTheImuInitialisedOnTheMappingThread) {
