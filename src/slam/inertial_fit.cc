@@ -5,6 +5,7 @@
 #include <string>
 
 #include "imu/preintegrate_samples.h"
+#include "optimize/inertial_init_lever_arm.h"
 
 namespace panoair::slam {
 
@@ -39,18 +40,7 @@ optimize::InertialInitResult FitInertialTrajectory(std::span<const io::StampedPo
   solver.min_acceleration_excitation = 0;
   solver.max_scale_sigma = 1e3;
   solver.max_gravity_sigma_rad = 1e3;
-  optimize::InertialInitResult result = optimize::InitializeInertial(chain, solver);
-  if (options.t_b_c.norm() == 0) return result;
-  std::vector<optimize::InertialInitKeyframe> shifted = chain;
-  for (int pass = 0; pass < 4 && result.scale > 0; ++pass) {
-    for (std::size_t i = 0; i < chain.size(); ++i) {
-      const core::SE3& T = chain[i].T_w_b;
-      shifted[i].T_w_b =
-          core::SE3(T.so3(), T.translation() - (T.so3() * options.t_b_c) / result.scale);
-    }
-    result = optimize::InitializeInertial(shifted, solver);
-  }
-  return result;
+  return optimize::InitializeInertialWithLeverArm(chain, options.t_b_c, solver);
 }
 
 }  // namespace panoair::slam

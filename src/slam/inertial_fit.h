@@ -22,8 +22,9 @@ struct InertialFitOptions {
   /// max_scale_sigma) are relaxed by FitInertialTrajectory so that it always reports.
   optimize::InertialInitOptions solver;
   /// Camera centre in the body, metres: when the poses are of the camera centre (a monocular
-  /// run's), they are moved to the IMU at the fitted scale (a fixed point, as
-  /// slam::ViInitializer does). Zero for body (IMU) poses.
+  /// run's), they are moved to the IMU at the fitted scale
+  /// (optimize::InitializeInertialWithLeverArm, as the VI initialisation does). Zero for body
+  /// (IMU) poses.
   Eigen::Vector3d t_b_c = Eigen::Vector3d::Zero();
 };
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "optimize/global_ba.h"
+#include "optimize/inertial_init_lever_arm.h"
 
 namespace panoair::slam {
 
@@ -51,29 +52,6 @@ void ViInitializer::Reset() {
   last_.reset();
 }
 
-optimize::InertialInitResult ViInitializer::SolveWithLeverArm(
-    const std::vector<optimize::InertialInitKeyframe>& chain) const {
-  // The monocular map's body is the camera centre, the IMU sits at p - R_w_b t_b_c: metres,
-  // so in the map's units t_b_c / scale. A 10 cm lever arm turning with the body adds
-  // centimetres of apparent motion per keyframe interval, enough to bias the scale by ~15 %
-  // (measured on short_loop); so the solve is repeated with the positions moved to the IMU at
-  // the scale of the previous pass (a fixed point: the offset is small against the motion).
-  const Eigen::Vector3d t_b_c = T_b_c_.translation();  // camera centre in the body
-  optimize::InertialInitResult result = optimize::InitializeInertial(chain, options_.solver);
-  if (t_b_c.norm() == 0) return result;
-  std::vector<optimize::InertialInitKeyframe> shifted = chain;
-  for (int pass = 0; pass < 3; ++pass) {
-    const double scale = result.success ? result.scale : result.linear_scale;
-    if (!(scale > 0)) break;
-    for (std::size_t i = 0; i < chain.size(); ++i) {
-      const core::SE3& T = chain[i].T_w_b;
-      shifted[i].T_w_b = core::SE3(T.so3(), T.translation() - (T.so3() * t_b_c) / scale);
-    }
-    result = optimize::InitializeInertial(shifted, options_.solver);
-  }
-  return result;
-}
-
 bool ViInitializer::Due(const map::Map& map) const {
   std::shared_lock lock(map.mutex());
   const std::vector<map::KeyframeId> chain = optimize::InertialChain(map);
@@ -105,7 +83,9 @@ std::optional<MapTransform> ViInitializer::Solve(const map::Map& map) {
     }
     ++attempts_;
     if (!metric_) {
-      transform.result = SolveWithLeverArm(chain);
+      // The monocular map's body is the camera centre; the IMU is T_b_c's lever arm away.
+      transform.result =
+          optimize::InitializeInertialWithLeverArm(chain, T_b_c_.translation(), options_.solver);
       transform.first = true;
       // The monocular body is the camera centre (T_b_c_visual has no lever arm); the IMU's is
       // T_b_c's: T_w_b = T_w_c T_c_b, so T_old_new = T_b_c_visual T_b_c^-1.

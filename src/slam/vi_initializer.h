@@ -143,10 +143,6 @@ class ViInitializer {
   void Reset();
 
  private:
-  /// The inertial-only estimate with the lever arm of the mount taken into account.
-  optimize::InertialInitResult SolveWithLeverArm(
-      const std::vector<optimize::InertialInitKeyframe>& chain) const;
-
   ViInitializerOptions options_;
   core::SE3 T_b_c_visual_, T_b_c_;
   double line_delay_s_ = 0.0;
