@@ -140,7 +140,11 @@ void System::RunInertialUpdate(bool concurrent) {
   }
   // After a failed refinement the visual BA's map needs the VI BA's velocities and biases back.
   if (vi_initializer_->initialized() && (transform || unbent)) {
-    FullViBundleAdjustment(ba_threads);  // with frames held (or sequential)
+    const auto vi_ba_start = std::chrono::steady_clock::now();
+    FullViBundleAdjustment(options_.inertial.init.full_ba_window,
+                           options_.inertial.init.full_ba_iterations,
+                           ba_threads);  // with frames held (or sequential)
+    stats_.imu_vi_ba_ms.push_back(MsSince(vi_ba_start));
   }
   stats_.imu_update_ms.push_back(MsSince(start));
 }
@@ -178,18 +182,18 @@ void System::RecordTransform(const MapTransform& transform) {
   }
 }
 
-void System::FullViBundleAdjustment(int num_threads) {
-  const auto start = std::chrono::steady_clock::now();
+optimize::BAStats System::FullViBundleAdjustment(int window, int iterations, int num_threads) {
   core::SO3 R_gravity;
-  vi_initializer_->FullBundleAdjustment(*map_, camera_, g_w_, options_.mapping.ba.residual,
-                                        &R_gravity, num_threads);
+  const optimize::BAStats ba =
+      vi_initializer_->FullBundleAdjustment(*map_, camera_, g_w_, options_.mapping.ba.residual,
+                                            window, iterations, &R_gravity, num_threads);
   // The BA's gravity correction turned the world: frame state follows as for a refinement.
   MapTransform tilt;
   tilt.R_new_old = R_gravity;
   spdlog::debug("run: the VI BA turned gravity by {:.3f} deg",
                 R_gravity.Log().norm() * 180.0 / M_PI);
   FollowMapTransform(tilt);
-  stats_.imu_vi_ba_ms.push_back(MsSince(start));
+  return ba;
 }
 
 void System::FollowMapTransform(const MapTransform& transform) {
@@ -235,13 +239,7 @@ void System::Finish() {
                           ? 1
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::lock_guard frames(frame_mutex_);
-  core::SO3 R_gravity;
-  const optimize::BAStats ba = vi_initializer_->FullBundleAdjustment(
-      *map_, camera_, g_w_, options_.mapping.ba.residual, window, iterations, &R_gravity, threads);
-  stats_.final_vi_ba_keyframes = ba.keyframes;
-  MapTransform tilt;
-  tilt.R_new_old = R_gravity;
-  FollowMapTransform(tilt);
+  stats_.final_vi_ba_keyframes = FullViBundleAdjustment(window, iterations, threads).keyframes;
   stats_.final_vi_ba_ms = MsSince(start);
   spdlog::info("run: final VI BA over {} keyframes in {:.0f} ms", window, stats_.final_vi_ba_ms);
 }

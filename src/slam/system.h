@@ -156,7 +156,7 @@ class System {
   void FollowMapTransform(const MapTransform& transform);
   /// The initialiser's full VI BA, and its gravity correction followed; with frame_mutex_
   /// held when tracking runs on another thread.
-  void FullViBundleAdjustment(int num_threads);
+  optimize::BAStats FullViBundleAdjustment(int window, int iterations, int num_threads);
 
   camera::Equirectangular camera_;
   core::SE3 T_b_c_;       ///< the mount the optimisation uses now

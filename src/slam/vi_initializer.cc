@@ -165,15 +165,6 @@ bool ViInitializer::PrepareRefinement(map::Map& map, const camera::Equirectangul
 optimize::BAStats ViInitializer::FullBundleAdjustment(map::Map& map,
                                                       const camera::Equirectangular& camera,
                                                       const Eigen::Vector3d& g_w,
-                                                      camera::ResidualKind residual,
-                                                      core::SO3* R_new_old, int num_threads) const {
-  return FullBundleAdjustment(map, camera, g_w, residual, options_.full_ba_window,
-                              options_.full_ba_iterations, R_new_old, num_threads);
-}
-
-optimize::BAStats ViInitializer::FullBundleAdjustment(map::Map& map,
-                                                      const camera::Equirectangular& camera,
-                                                      const Eigen::Vector3d& g_w,
                                                       camera::ResidualKind residual, int window,
                                                       int iterations, core::SO3* R_new_old,
                                                       int num_threads) const {

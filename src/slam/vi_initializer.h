@@ -120,14 +120,11 @@ class ViInitializer {
   /// IMU initialised. The caller holds map->mutex() uniquely.
   void Apply(const MapTransform& transform, map::Map* map);
 
-  /// The VI BA over the newest full_ba_window keyframes after an Apply (locks itself). With
-  /// full_ba_gravity it re-estimates the gravity direction and rotates the map so that gravity
-  /// is g_w again; *R_new_old (when not null) receives that rotation, which the caller's
-  /// world-frame state must follow.
-  optimize::BAStats FullBundleAdjustment(map::Map& map, const camera::Equirectangular& camera,
-                                         const Eigen::Vector3d& g_w, camera::ResidualKind residual,
-                                         core::SO3* R_new_old = nullptr, int num_threads = 1) const;
-  /// The same over a `window` of the newest keyframes and `iterations`.
+  /// The VI BA over the newest `window` keyframes (full_ba_window after an Apply, every
+  /// keyframe at the end of a run), `iterations` long (locks itself). With full_ba_gravity it
+  /// re-estimates the gravity direction and rotates the map so that gravity is g_w again;
+  /// *R_new_old (when not null) receives that rotation, which the caller's world-frame state
+  /// must follow.
   optimize::BAStats FullBundleAdjustment(map::Map& map, const camera::Equirectangular& camera,
                                          const Eigen::Vector3d& g_w, camera::ResidualKind residual,
                                          int window, int iterations, core::SO3* R_new_old,
