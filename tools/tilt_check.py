@@ -2,7 +2,8 @@
 """Tilt amplitude of an estimated trajectory against the ground truth, and hybrid trajectories.
 
 Usage:
-  tools/tilt_check.py EST.txt SEQDIR                 # tilt slopes (needs python3-numpy)
+  tools/tilt_check.py EST.txt SEQDIR                 # tilt slopes, also of tilt changes
+                                                     # over lags of 0.5-30 s (python3-numpy)
   tools/tilt_check.py EST.txt SEQDIR --hybrid MODE OUT.txt
 
 The tilt check regresses the body-frame up axis (R_w_b^T z) of the estimate on the ground
@@ -91,6 +92,24 @@ def main():
         resid = np.std(y - slope * x - offset)
         print(f'body {name}: tilt slope {slope:.5f}, offset {math.degrees(offset):.4f} deg, '
               f'true spread {math.degrees(x.std()):.2f} deg, residual {math.degrees(resid):.4f} deg')
+    # The same regression on tilt changes over a lag: a slope above 1 at short lags means the
+    # estimate exaggerates each tilt change (a local, visual bias), one that grows with the lag
+    # means a slow drift of the tilt that happens to follow the flight's turns.
+    t = est[:, 0]
+    for lag in (0.5, 1.0, 2.0, 5.0, 10.0, 30.0):
+        j = np.searchsorted(t, t + lag)
+        ok = j < len(t)
+        i, j = np.nonzero(ok)[0], j[ok]
+        ok = np.abs(t[j] - t[i] - lag) < 0.5 * lag
+        i, j = i[ok], j[ok]
+        if len(i) < 20:
+            continue
+        slopes = []
+        for axis in (0, 1):
+            x = up_gt[j, axis] - up_gt[i, axis]
+            y = up_est[j, axis] - up_est[i, axis]
+            slopes.append(float(x @ y / (x @ x)))
+        print(f'lag {lag:4.1f} s: change slopes x {slopes[0]:.5f}, y {slopes[1]:.5f} ({len(i)} pairs)')
 
 
 if __name__ == '__main__':

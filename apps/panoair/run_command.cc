@@ -33,6 +33,7 @@ struct RunArgs {
   int max_frames = 0;
   bool sequential = false;
   bool quiet = false;
+  bool real_time = false;
 };
 
 nlohmann::json TimingJson(std::vector<double> ms) {
@@ -107,7 +108,8 @@ void RunSlam(const RunArgs& args) {
         std::cerr << "\r[run] frame " << done << "/" << limit << "  " << slam::ToString(r.state)
                   << "  kf " << system.num_keyframes() << "  lm " << system.num_landmarks() << "  "
                   << static_cast<int>(done / std::max(s, 1e-9)) << " fps   " << std::flush;
-      });
+      },
+      args.real_time);
   // The keyframes still queued belong to the run: mapped (and timed) before the results.
   system.Finish();
   if (!args.quiet) std::cerr << "\n";
@@ -158,6 +160,7 @@ void RunSlam(const RunArgs& args) {
     j["time_ms"]["final_vi_ba"] = st.final_vi_ba_ms;
   }
   j["stride"] = args.stride;
+  j["real_time"] = args.real_time;
   j["sensor"] = options.inertial.enabled ? "visual-inertial" : "monocular";
   if (options.inertial.enabled) {
     nlohmann::json& imu = j["inertial"];
@@ -204,6 +207,9 @@ void AddRunCommand(CLI::App& root) {
                 "local mapping runs inline after each keyframe, not on its own thread: "
                 "the same result every run");
   sub->add_flag("--quiet", args->quiet, "no progress line");
+  sub->add_flag("--real-time", args->real_time,
+                "hand images over at the camera's rate (its timestamps on the wall clock), as a "
+                "live camera does: with --stride 3, 10 images/s; a late image is still processed");
   sub->callback([args] { RunSlam(*args); });
 }
 

@@ -103,19 +103,21 @@ void System::RunInertialUpdate(bool concurrent) {
   // change of the map's frame happens between two of its frames (frame_mutex_).
   const auto start = std::chrono::steady_clock::now();
   // A refinement solves on the visual optimum of the whole map (PrepareRefinement), then its
-  // VI BA bends the map back. Tracking runs through the visual BA, which holds the scale and
-  // moves keyframes as a local BA does (a keyframe tracked meanwhile enters the chain a few
-  // centimetres off); it waits for the solve, the transform and the VI BA, which change the
-  // scale, the velocities and the biases it predicts with (threaded 60 s runs, tracking through
-  // those: refinement scales 1.73, 0.81, 0.68, and a lost track). The provisional estimates
-  // before the VI phase let it run but for their transform.
-  const bool unbent =
-      vi_initializer_->PrepareRefinement(*map_, camera_, options_.mapping.ba.residual);
+  // VI BA bends the map back. Once the map is visual-inertial, tracking waits for all of it,
+  // as in the sequential mode and in ORB-SLAM3 (its map update mutex). Tracking through the
+  // solve, the transform and the VI BA, which change the scale, the velocities and the biases
+  // it predicts with, gave refinement scales 1.73, 0.81, 0.68 and a lost track (threaded 60 s
+  // runs). Tracking through the visual BA alone, its new keyframes tracked against a map that
+  // moves under them, failed under CPU load (seq09, one core busy elsewhere, the visual BA
+  // 1-2 s): a VI BA turned gravity by 8.3 deg, the next refinement's scale was 0.77; 2 of 5
+  // runs ended in two maps, one more 27.6 m off over 60 s. The provisional estimates before
+  // the VI phase let it run but for their transform.
   std::unique_lock<std::mutex> frames;
   if (concurrent && vi_initializer_->initialized()) frames = std::unique_lock(frame_mutex_);
-  // Tracking waits for what follows (frames held) or runs on this thread (sequential): the
-  // threaded mode gives the VI BA every core. One thread keeps the sequential mode
-  // reproducible.
+  const bool unbent =
+      vi_initializer_->PrepareRefinement(*map_, camera_, options_.mapping.ba.residual);
+  // Tracking waits (frames held) or runs on this thread (sequential): the threaded mode gives
+  // the VI BA every core. One thread keeps the sequential mode reproducible.
   const int ba_threads =
       concurrent ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : 1;
   const double visual_ba_ms = MsSince(start);

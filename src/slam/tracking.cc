@@ -1,5 +1,7 @@
 #include "slam/tracking.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -129,12 +131,21 @@ TrackingResult Tracking::Track(Frame* frame) {
   }
   const std::optional<optimize::InertialState> prediction = predicted_;
 
+  stage_counts_ = StageCounts();
   bool ok = false;
-  if (velocity_ || predicted_) ok = TrackWithMotionModel(frame);
+  bool motion_ok = false;
+  if (velocity_ || predicted_) ok = motion_ok = TrackWithMotionModel(frame);
   if (!ok) ok = TrackReferenceKeyframe(frame);
   int inliers = 0;
   if (ok) inliers = TrackLocalMap(frame);
   if (!ok || inliers < options_.min_inliers) {
+    const StageCounts& c = stage_counts_;
+    spdlog::debug(
+        "track: image {} ({:.3f} s) failed: motion model {} ({} queries, {} matches, {} inliers), "
+        "reference keyframe {} ({} matches, {} inliers), local-map inliers {}",
+        frame->image_index, 1e-9 * static_cast<double>(frame->t_ns), motion_ok ? "ok" : "failed",
+        c.motion_queries, c.motion_matches, c.motion_inliers, ok && !motion_ok ? "ok" : "failed",
+        c.reference_matches, c.reference_inliers, inliers);
     // With the IMU the frame keeps its prediction for a while (ORB-SLAM3 RECENTLY_LOST):
     // blur, darkness or a fast turn rarely last long.
     if (prediction && 1e-9 * static_cast<double>(frame->t_ns - last_good_t_ns_) <=
@@ -290,6 +301,7 @@ bool Tracking::TrackWithMotionModel(Frame* frame) {
       descriptors.push_back(lm->descriptor);
     }
   }
+  stage_counts_.motion_queries = static_cast<int>(queries.size());
   if (queries.empty()) return false;
   feature::ProjectionSearchOptions search;
   search.radius_px = options_.motion_search_radius_px;
@@ -302,8 +314,10 @@ bool Tracking::TrackWithMotionModel(Frame* frame) {
     if (static_cast<int>(matches.size()) >= options_.min_motion_matches) break;
     search.radius_px *= 2.0;  // ORB-SLAM widens the window once
   }
+  stage_counts_.motion_matches = frame->NumMatchedInliers();
   if (frame->NumMatchedInliers() < options_.min_motion_matches) return false;
-  return OptimizeFramePose(frame) >= 10;
+  stage_counts_.motion_inliers = OptimizeFramePose(frame);
+  return stage_counts_.motion_inliers >= 10;
 }
 
 bool Tracking::TrackReferenceKeyframe(Frame* frame) {
@@ -325,8 +339,10 @@ bool Tracking::TrackReferenceKeyframe(Frame* frame) {
     ++n;
   }
   lock.unlock();
+  stage_counts_.reference_matches = n;
   if (n < 15) return false;
-  return OptimizeFramePose(frame) >= 10;
+  stage_counts_.reference_inliers = OptimizeFramePose(frame);
+  return stage_counts_.reference_inliers >= 10;
 }
 
 std::vector<optimize::PoseObservation> Tracking::FrameObservations(

@@ -146,6 +146,12 @@ class Tracking {
   /// refine it (set once the map's IMU is initialised).
   std::optional<optimize::InertialState> predicted_;
   std::optional<optimize::InertialState> reference_state_;
+  /// What the stages of the current frame found, for the debug log of a failed frame.
+  struct StageCounts {
+    int motion_queries = 0, motion_matches = 0, motion_inliers = 0;
+    int reference_matches = 0, reference_inliers = 0;
+  };
+  StageCounts stage_counts_;
   core::TimestampNs last_good_t_ns_ = 0;  ///< last frame tracked with enough inliers
   core::TimestampNs last_keyframe_t_ns_ = 0;
 };

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -123,6 +124,35 @@ TEST_F(SystemViE2E, AFinalViBundleAdjustmentOverTheWholeMapKeepsItMetric) {
 
 TEST_F(SystemViE2E, DoesTheSameWithTheImuInitialisedOnTheMappingThread) {
   ExpectMetricGravityAlignedRun(*dir_, /*sequential=*/false);
+}
+
+// --real-time: the k-th image (stride 3: every third) is not handed over before its time after
+// the first one on the wall clock, so each callback comes at least that late; without pacing
+// the 20 images of this check take well under the 1.9 s they span on a 2-core machine.
+TEST_F(SystemViE2E, TheRealTimeFeedHandsImagesOverAtTheCameraRate) {
+  io::SequenceReaderOptions reader_options;
+  reader_options.stride = 3;
+  io::SequenceReader reader(*dir_, reader_options);
+  SystemOptions options = LoadSystemOptions(fs::path(PANOAIR_SOURCE_DIR) / "config/erp_vi.yaml");
+  System system(reader.camera(), reader.imu(), options);
+  const std::vector<core::TimestampNs>& t_ns = reader.image_timestamps();
+  const auto start = std::chrono::steady_clock::now();
+  int early = 0;
+  const std::size_t done = FeedSequence(
+      &reader, &system, true, 20,
+      [&](const TrackingResult&, std::size_t n) {
+        const double wall_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double image_s = 1e-9 * static_cast<double>(t_ns[3 * (n - 1)] - t_ns[0]);
+        if (wall_s < image_s) ++early;
+      },
+      /*real_time=*/true);
+  system.Finish();
+  EXPECT_EQ(done, 20u);
+  EXPECT_EQ(early, 0) << "images were handed over before their time";
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(wall_s, 1e-9 * static_cast<double>(t_ns[57] - t_ns[0]));
 }
 
 }  // namespace
