@@ -140,12 +140,13 @@ TrackingResult Tracking::Track(Frame* frame) {
   if (ok) inliers = TrackLocalMap(frame);
   if (!ok || inliers < options_.min_inliers) {
     const StageCounts& c = stage_counts_;
+    const char* reference = motion_ok ? "not needed" : ok ? "ok" : "failed";
     spdlog::debug(
         "track: image {} ({:.3f} s) failed: motion model {} ({} queries, {} matches, {} inliers), "
         "reference keyframe {} ({} matches, {} inliers), local-map inliers {}",
         frame->image_index, 1e-9 * static_cast<double>(frame->t_ns), motion_ok ? "ok" : "failed",
-        c.motion_queries, c.motion_matches, c.motion_inliers, ok && !motion_ok ? "ok" : "failed",
-        c.reference_matches, c.reference_inliers, inliers);
+        c.motion_queries, c.motion_matches, c.motion_inliers, reference, c.reference_matches,
+        c.reference_inliers, inliers);
     // With the IMU the frame keeps its prediction for a while (ORB-SLAM3 RECENTLY_LOST):
     // blur, darkness or a fast turn rarely last long.
     if (prediction && 1e-9 * static_cast<double>(frame->t_ns - last_good_t_ns_) <=
