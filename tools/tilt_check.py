@@ -93,8 +93,9 @@ def main():
         print(f'body {name}: tilt slope {slope:.5f}, offset {math.degrees(offset):.4f} deg, '
               f'true spread {math.degrees(x.std()):.2f} deg, residual {math.degrees(resid):.4f} deg')
     # The same regression on tilt changes over a lag: a slope above 1 at short lags means the
-    # estimate exaggerates each tilt change (a local, visual bias), one that grows with the lag
-    # means a slow drift of the tilt that happens to follow the flight's turns.
+    # estimate exaggerates each tilt change (a local bias; on seq02 x0.8 the VI run shows one,
+    # the monocular run none: docs/BENCHMARKS.md, session 8), one that grows with the lag means
+    # a slow drift of the tilt that happens to follow the flight's turns.
     t = est[:, 0]
     for lag in (0.5, 1.0, 2.0, 5.0, 10.0, 30.0):
         j = np.searchsorted(t, t + lag)
