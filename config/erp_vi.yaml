@@ -83,6 +83,9 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
                                     # (ORB-SLAM3: 0.5; 1.0 is as accurate threaded and ~1.6x
                                     # faster on the 60 s flights, docs/BENCHMARKS.md)
   keyframe_interval_before_init_s: 0.2  # dense keyframes until the IMU is initialised
+  min_keyframes_before_culling: 21  # ...none culled before it while the map holds <= 21
+                                    # (ORB-SLAM3's Nd; culled, the 2 s the init waits for held
+                                    # 5 keyframes instead of 10)
   reintegrate_bias_change: 0.02     # rad/s or m/s^2: reintegrate a preintegration beyond it
   visual_noise_px: 0.5              # keypoint noise (level-0 px, equator) weighing the visual
                                     # residuals against the IMU in VI BA and VI tracking; the
@@ -95,6 +98,9 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     prior_gyro_bias_information: 100.0   # (rad/s)^-2, ORB-SLAM3's
     prior_accel_bias_information: 400.0  # (m/s^2)^-2: sigma 0.05 (ORB-SLAM3 mono: 1e10)
     visual_position_sigma: 0.01     # m: keyframe position noise of the young visual map
+    model_position_offsets: true    # that noise as one offset per keyframe with a prior (errors
+                                    # in variables); false: an added covariance per interval,
+                                    # overconfident 1.7-3.8x on synthetic flights
     max_scale_sigma: 0.05           # relative: the map turns metric (provisionally) below it
     confirm_max_scale_sigma: 0.02   # re-solved per keyframe; the VI phase starts below it
     max_gravity_sigma_rad: 0.02

@@ -128,6 +128,7 @@ void RunSlam(const RunArgs& args) {
   j["frames_tracked"] = st.tracked;
   j["frames_lost"] = st.lost;
   j["maps"] = st.initialisations;
+  j["map_start_s"] = st.map_start_time_s;  // from the first image to the two-view start
   j["trajectory_poses"] = frames.size();
   j["keyframes"] = keyframes.size();
   j["landmarks"] = system.num_landmarks();
@@ -166,9 +167,14 @@ void RunSlam(const RunArgs& args) {
     nlohmann::json& imu = j["inertial"];
     imu["initialized"] = st.imu_initialized;  // the visual-inertial phase started
     imu["init_time_s"] = st.imu_init_time_s;  // from the first image: metric, provisionally
+    if (st.imu_init_time_s > 0) {             // from the two-view start (map_start_s)
+      imu["init_after_map_start_s"] = st.imu_init_time_s - st.map_start_time_s;
+    }
     imu["scale_at_init"] = st.imu_init_scale;
     imu["provisional_scales"] = st.imu_provisional_scales;
     imu["vi_time_s"] = st.imu_confirm_time_s;  // from the first image: VI BA and tracking
+    if (st.imu_initialized)
+      imu["vi_after_map_start_s"] = st.imu_confirm_time_s - st.map_start_time_s;
     imu["vi_scale_sigma"] = st.imu_confirm_scale_sigma;
     imu["init_attempts"] = st.imu_init_attempts;
     imu["refinements"] = st.imu_refinements;

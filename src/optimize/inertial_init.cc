@@ -66,8 +66,10 @@ core::SO3 GravityRotation(const Eigen::Vector3d& direction) {
 
 // The inertial residual of one interval with the poses fixed and the positions scaled
 // (ORB-SLAM3 EdgeInertialGS), parameter blocks: u_i (3), u_j (3), b_g (3), b_a (3), gravity
-// angles (2), log s (1). Automatic differentiation: the problem has a few dozen blocks and is
-// solved once every few seconds, so clarity beats the analytic Jacobian here.
+// angles (2), log s (1), and the metric offsets d_i, d_j (3 each) of the two keyframes'
+// positions (p_metric = s p + d; held at zero when the positions' noise is not modelled by
+// offsets). Automatic differentiation: the problem has a few dozen blocks and is solved once
+// every few seconds, so clarity beats the analytic Jacobian here.
 class ScaledInertialCost {
  public:
   ScaledInertialCost(const imu::Preintegrated& preintegrated, const core::SE3& T_w_bi,
@@ -94,11 +96,11 @@ class ScaledInertialCost {
 
   template <typename T>
   bool operator()(const T* u_i, const T* u_j, const T* b_g, const T* b_a, const T* angles,
-                  const T* log_s, T* residual) const {
+                  const T* log_s, const T* d_i, const T* d_j, T* residual) const {
     using Vec3 = Eigen::Matrix<T, 3, 1>;
     using Mat3 = Eigen::Matrix<T, 3, 3>;
     using std::exp;
-    const Eigen::Map<const Vec3> ui(u_i), uj(u_j), bg(b_g), ba(b_a);
+    const Eigen::Map<const Vec3> ui(u_i), uj(u_j), bg(b_g), ba(b_a), di(d_i), dj(d_j);
     const Vec3 dbg = bg - bias_lin_.gyro.cast<T>();
     const Vec3 dba = ba - bias_lin_.accel.cast<T>();
     const T s = exp(log_s[0]);
@@ -116,7 +118,7 @@ class ScaledInertialCost {
     const Mat3 R_bi_w = R_bi_w_.cast<T>();
     const Vec3 r_v = R_bi_w * (s * (uj - ui) - g * dT) -
                      (dV_.cast<T>() + dV_dbg_.cast<T>() * dbg + dV_dba_.cast<T>() * dba);
-    const Vec3 r_p = R_bi_w * (s * (dp_w_.cast<T>() - ui * dT) - T(0.5) * g * dT * dT) -
+    const Vec3 r_p = R_bi_w * (s * (dp_w_.cast<T>() - ui * dT) + (dj - di) - T(0.5) * g * dT * dT) -
                      (dP_.cast<T>() + dP_dbg_.cast<T>() * dbg + dP_dba_.cast<T>() * dba);
 
     Eigen::Matrix<T, 9, 1> r;
@@ -137,6 +139,25 @@ class ScaledInertialCost {
   imu::ImuBias bias_lin_;
   Matrix9d sqrt_information_;
   Eigen::Matrix3d rotation_error0_;
+};
+
+// d / sigma: the prior on a keyframe's metric position offset (errors in variables: the
+// visual position is a measurement of the true one with independent noise sigma per axis).
+class OffsetPriorCost final : public ceres::SizedCostFunction<3, 3> {
+ public:
+  explicit OffsetPriorCost(double sigma) : weight_(1.0 / sigma) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    for (int k = 0; k < 3; ++k) residuals[k] = weight_ * parameters[0][k];
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(jacobians[0]);
+      J = weight_ * Eigen::Matrix3d::Identity();
+    }
+    return true;
+  }
+
+ private:
+  double weight_;
 };
 
 // sqrt(information) (b - prior), ORB-SLAM3 EdgePriorGyro / EdgePriorAcc.
@@ -160,14 +181,15 @@ class BiasPriorCost final : public ceres::SizedCostFunction<3, 3> {
 };
 
 // The covariance of an interval's residual: the preintegration's, plus the visual poses' own
-// noise when the options model it, 2 sigma^2 per axis in the rotation and position rows (both
-// ends of the interval; the correlation between neighbouring intervals through their shared
-// keyframe is ignored).
+// noise when the options model it, 2 sigma^2 per axis in the rotation rows and, unless the
+// solve models the positions' noise by offsets (with_position false), in the position rows
+// (both ends of the interval; the correlation between neighbouring intervals through their
+// shared keyframe is ignored).
 Matrix9d ResidualCovariance(const imu::Preintegrated& preintegrated,
-                            const InertialInitOptions& options) {
+                            const InertialInitOptions& options, bool with_position = true) {
   Matrix9d covariance = preintegrated.covariance();
   const double rotation = options.visual_rotation_sigma_rad;
-  const double position = options.visual_position_sigma_m;
+  const double position = with_position ? options.visual_position_sigma_m : 0.0;
   covariance.block<3, 3>(0, 0) += 2.0 * rotation * rotation * Eigen::Matrix3d::Identity();
   covariance.block<3, 3>(6, 6) += 2.0 * position * position * Eigen::Matrix3d::Identity();
   return covariance;
@@ -246,6 +268,7 @@ struct State {
   Eigen::Vector3d b_g = Eigen::Vector3d::Zero();
   Eigen::Vector3d b_a = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> u;  // velocities up to scale, in V
+  std::vector<Eigen::Vector3d> d;  // metric position offsets (see ScaledInertialCost)
 };
 
 void CheckInput(std::span<const InertialInitKeyframe> keyframes) {
@@ -432,21 +455,39 @@ InertialInitResult Solve(std::span<const InertialInitKeyframe> keyframes, State 
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
+  // The visual positions' noise: offsets with a prior where modelled so, else (or when it is
+  // zero) an added covariance in each interval.
+  const bool offsets = options.model_position_offsets && options.visual_position_sigma_m > 0.0;
+  state.d.assign(n, Eigen::Vector3d::Zero());
   std::vector<double*> blocks = {&state.log_s, state.angles, state.b_g.data(), state.b_a.data()};
   for (std::size_t i = 0; i < n; ++i) blocks.push_back(state.u[i].data());
+  if (offsets) {
+    for (std::size_t i = 0; i < n; ++i) blocks.push_back(state.d[i].data());
+  }
   for (double* block : blocks) {
     const int size = block == &state.log_s ? 1 : (block == state.angles ? 2 : 3);
     problem.AddParameterBlock(block, size);
   }
   for (std::size_t j = 1; j < n; ++j) {
-    auto* cost = new ceres::AutoDiffCostFunction<ScaledInertialCost, 9, 3, 3, 3, 3, 2, 1>(
-        new ScaledInertialCost(*keyframes[j].from_previous, keyframes[j - 1].T_w_b,
-                               keyframes[j].T_w_b, R_wg0, options.gravity_magnitude,
-                               ResidualCovariance(*keyframes[j].from_previous, options)));
+    auto* cost = new ceres::AutoDiffCostFunction<ScaledInertialCost, 9, 3, 3, 3, 3, 2, 1, 3, 3>(
+        new ScaledInertialCost(
+            *keyframes[j].from_previous, keyframes[j - 1].T_w_b, keyframes[j].T_w_b, R_wg0,
+            options.gravity_magnitude,
+            ResidualCovariance(*keyframes[j].from_previous, options, /*with_position=*/!offsets)));
     problem.AddResidualBlock(cost, nullptr, state.u[j - 1].data(), state.u[j].data(),
-                             state.b_g.data(), state.b_a.data(), state.angles, &state.log_s);
+                             state.b_g.data(), state.b_a.data(), state.angles, &state.log_s,
+                             state.d[j - 1].data(), state.d[j].data());
   }
   int num_residuals = 9 * static_cast<int>(n - 1);
+  if (offsets) {
+    for (std::size_t i = 0; i < n; ++i) {
+      problem.AddResidualBlock(new OffsetPriorCost(options.visual_position_sigma_m), nullptr,
+                               state.d[i].data());
+    }
+    num_residuals += 3 * static_cast<int>(n);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) problem.SetParameterBlockConstant(state.d[i].data());
+  }
   if (options.prior_gyro_bias_information > 0.0) {
     problem.AddResidualBlock(
         new BiasPriorCost(options.bias_prior.gyro, options.prior_gyro_bias_information), nullptr,
@@ -461,7 +502,9 @@ InertialInitResult Solve(std::span<const InertialInitKeyframe> keyframes, State 
   }
 
   ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
+  // Sparse: with offsets the unknowns are 6 per keyframe, and a refinement of a 75 s map solves
+  // over a few hundred keyframes (each residual touches two keyframes and the shared blocks).
+  solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.num_threads = 1;
@@ -473,7 +516,7 @@ InertialInitResult Solve(std::span<const InertialInitKeyframe> keyframes, State 
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
 
-  const int num_unknowns = 3 * static_cast<int>(n) + 9;
+  const int num_unknowns = (offsets ? 6 : 3) * static_cast<int>(n) + 9;
   result.initial_cost = summary.initial_cost;
   result.final_cost = summary.final_cost;
   result.normalized_cost = num_residuals > num_unknowns

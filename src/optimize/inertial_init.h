@@ -87,6 +87,14 @@ struct InertialInitOptions {
   /// set the figures of the front end at hand.
   double visual_position_sigma_m = 0.002;
   double visual_rotation_sigma_rad = 1e-3;
+  /// How the positions' noise enters: true, as one metric offset per keyframe with a Gaussian
+  /// prior of visual_position_sigma_m (errors in variables, p_metric = s p + d: each keyframe's
+  /// noise is shared by its two intervals, as it is); false, as an added covariance per interval
+  /// that ignores that correlation. Per interval the second difference of positions 0.2 s apart
+  /// carries 6 sigma^2 / dT^4 of noise, so the added covariance made denser keyframes *less*
+  /// informative: on seq02 x0.4 with every keyframe kept, the estimate after 2.5 s of map had
+  /// a scale sigma of 524 % and a scale of 0.23 of the final one (docs/BENCHMARKS.md, session 9).
+  bool model_position_offsets = true;
   /// Consecutive keyframes closer than this (s) are merged for the solve (their
   /// preintegrations joined, the velocities of the merged ones propagated with the IMU
   /// afterwards): longer intervals reduce the visual noise on the implied accelerations as
@@ -153,9 +161,11 @@ struct InertialInitResult {
 ///
 ///   r_R = Log(dR(b_g)^T R_i^T R_j)
 ///   r_v = R_i^T (s (u_j - u_i) - g dT) - dV(b)
-///   r_p = R_i^T (s (p_j - p_i - u_i dT) - 1/2 g dT^2) - dP(b),  g = R_wg (0, 0, -G),
+///   r_p = R_i^T (s (p_j - p_i - u_i dT) + d_j - d_i - 1/2 g dT^2) - dP(b),  g = R_wg (0, 0, -G),
 ///
-/// each whitened by the preintegration's covariance. Ceres Levenberg-Marquardt, one thread,
+/// each whitened by the preintegration's covariance; d_k is keyframe k's metric position offset
+/// with the prior d_k / visual_position_sigma_m (model_position_offsets; otherwise d = 0 and that
+/// noise is added to each interval's covariance). Ceres Levenberg-Marquardt, one thread,
 /// deterministic.
 ///
 /// Starting point, closed form: the gyro bias from the rotation residuals alone (Gauss-Newton,

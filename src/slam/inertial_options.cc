@@ -21,6 +21,7 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
   node.Get("rolling_shutter_correction", &o->rolling_shutter_correction);
   node.GetInRange("dead_reckoning_s", &o->dead_reckoning_s, 0.0, 10.0);
   node.GetInRange("max_keyframe_gap_s", &o->max_keyframe_gap_s, 0.05, 10.0);
+  node.GetInRange("min_keyframes_before_culling", &o->min_keyframes_before_culling, 0, 100000);
   node.GetInRange("keyframe_interval_before_init_s", &o->keyframe_interval_before_init_s, 0.01,
                   10.0);
   node.GetInRange("reintegrate_bias_change", &o->reintegrate_bias_change, 1e-6, 10.0);
@@ -35,6 +36,7 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
     init.GetInRange("prior_accel_bias_information", &s.prior_accel_bias_information, 0.0, kInf);
     init.GetInRange("visual_position_sigma", &s.visual_position_sigma_m, 0.0, 10.0);
     init.GetInRange("visual_rotation_sigma_rad", &s.visual_rotation_sigma_rad, 0.0, 1.0);
+    init.Get("model_position_offsets", &s.model_position_offsets);
     init.GetInRange("max_scale_sigma", &s.max_scale_sigma, 1e-6, 10.0);
     init.GetInRange("max_gravity_sigma_rad", &s.max_gravity_sigma_rad, 1e-6, 3.2);
     init.Get("refine_after_s", &o->init.refine_after_s);

@@ -35,6 +35,9 @@ struct InertialOptions {
   /// Until the IMU is initialised a keyframe at least this often, so that the inertial-only
   /// initialisation finds its keyframes within its first seconds.
   double keyframe_interval_before_init_s = 0.2;
+  /// Before the visual-inertial phase, keyframe culling waits until the map holds more keyframes
+  /// than this (ORB-SLAM3's Nd = 21; 0: from the start).
+  int min_keyframes_before_culling = 21;
   /// A keyframe whose bias estimate moved more than this (rad/s or m/s^2, the larger) from its
   /// preintegration's linearisation bias has that preintegration reintegrated.
   double reintegrate_bias_change = 0.02;

@@ -220,6 +220,15 @@ void LocalMapping::CullKeyframes(map::KeyframeId keyframe) {
 bool LocalMapping::MayCullInertial(map::KeyframeId id, map::KeyframeId current) const {
   const map::Keyframe* kf = map_->keyframe(id);
   if (kf == nullptr || !kf->inertial) return true;
+  // The initialiser needs the dense keyframes that tracking inserts before it
+  // (InertialOptions::keyframe_interval_before_init_s): culled to gaps of up to
+  // max_keyframe_gap_s, the 2 s of map that ORB-SLAM3 waits for held 5 keyframes instead of
+  // 10, and the first attempt came after 4.2 s of map (seq02). ORB-SLAM3 likewise culls no
+  // keyframe while its map holds 21 or fewer.
+  if (!map_->imu_initialized() &&
+      static_cast<int>(map_->num_keyframes()) <= inertial_->min_keyframes_before_culling) {
+    return false;
+  }
   // Tracking preintegrates from the newest keyframe; the ones after `current` are still in
   // the queue (ORB-SLAM3 likewise keeps the newest keyframes).
   if (id >= current || kf->inertial->next == map::kNoId) return false;

@@ -97,6 +97,22 @@ void System::OnKeyframeMapped() {
   RunInertialUpdate(/*concurrent=*/true);
 }
 
+namespace {
+// Length of the map's inertial chain (sum of the distances between consecutive keyframes):
+// the ratio before / after an optimisation says how much it rescaled the map (debug lines).
+double ChainLength(const map::Map& map) {
+  std::shared_lock lock(map.mutex());
+  const std::vector<map::KeyframeId> chain = optimize::InertialChain(map);
+  double length = 0;
+  for (std::size_t k = 1; k < chain.size(); ++k) {
+    length += (map.keyframe(chain[k])->T_w_b.translation() -
+               map.keyframe(chain[k - 1])->T_w_b.translation())
+                  .norm();
+  }
+  return length;
+}
+}  // namespace
+
 void System::RunInertialUpdate(bool concurrent) {
   // Local mapping is not running: this is its thread, or it is inline. Tracking may run
   // meanwhile (concurrent): it sees the map's keyframes move as after a local BA, but every
@@ -114,13 +130,19 @@ void System::RunInertialUpdate(bool concurrent) {
   // the VI phase let it run but for their transform.
   std::unique_lock<std::mutex> frames;
   if (concurrent && vi_initializer_->initialized()) frames = std::unique_lock(frame_mutex_);
+  const double length_before = spdlog::should_log(spdlog::level::debug) ? ChainLength(*map_) : 0;
   const bool unbent =
       vi_initializer_->PrepareRefinement(*map_, camera_, options_.mapping.ba.residual);
+  if (unbent && length_before > 0) {
+    spdlog::debug("run: the visual BA before the refinement scaled the chain by {:.4f}",
+                  ChainLength(*map_) / length_before);
+  }
   // Tracking waits (frames held) or runs on this thread (sequential): the threaded mode gives
   // the VI BA every core. One thread keeps the sequential mode reproducible.
   const int ba_threads =
       concurrent ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : 1;
   const double visual_ba_ms = MsSince(start);
+  const int attempts = vi_initializer_->attempts();
   const auto solve_start = std::chrono::steady_clock::now();
   const std::optional<MapTransform> transform = vi_initializer_->Solve(*map_);
   const double solve_ms = MsSince(solve_start);
@@ -131,6 +153,14 @@ void System::RunInertialUpdate(bool concurrent) {
   if (const auto& last = vi_initializer_->last_result(); unbent && last) {
     spdlog::debug("run: refinement: scale {:.4f} (sigma {:.2f} %), {}", last->scale,
                   100 * last->scale_sigma, transform ? "applied" : "not applied");
+  } else if (last && !vi_initializer_->initialized() && stats_.imu_init_attempts > attempts) {
+    spdlog::debug(
+        "run: IMU init attempt {} at {:.2f} s: {}, scale {:.4f} (sigma {:.2f} %), gravity sigma "
+        "{:.2f} deg, excitation {:.3f} m/s^2",
+        stats_.imu_init_attempts,
+        1e-9 * static_cast<double>(records_.empty() ? 0 : records_.back().t_ns - first_image_ns_),
+        optimize::ToString(last->status), last->scale, 100 * last->scale_sigma,
+        last->gravity_sigma_rad * 180.0 / M_PI, last->acceleration_excitation);
   }
   if (transform) {
     {
@@ -159,11 +189,12 @@ void System::RecordTransform(const MapTransform& transform) {
     stats_.imu_init_scale = transform.scale;
     stats_.imu_init_time_s = image_time_s;
     spdlog::info(
-        "run: map metric after {:.2f} s of map, scale {:.4f} (sigma {:.1f} %), {} keyframes, "
-        "bias gyro ({:.5f}, {:.5f}, {:.5f}) accel ({:.4f}, {:.4f}, {:.4f})",
-        transform.map_time_s, transform.scale, 100 * transform.result.scale_sigma,
-        transform.result.velocities.size(), b.gyro.x(), b.gyro.y(), b.gyro.z(), b.accel.x(),
-        b.accel.y(), b.accel.z());
+        "run: map metric after {:.2f} s of map ({:.2f} s after the two-view start), scale {:.4f} "
+        "(sigma {:.1f} %), {} keyframes, bias gyro ({:.5f}, {:.5f}, {:.5f}) accel ({:.4f}, "
+        "{:.4f}, {:.4f})",
+        transform.map_time_s, image_time_s - stats_.map_start_time_s, transform.scale,
+        100 * transform.result.scale_sigma, transform.result.velocities.size(), b.gyro.x(),
+        b.gyro.y(), b.gyro.z(), b.accel.x(), b.accel.y(), b.accel.z());
   } else if (!transform.confirms) {
     if (vi_initializer_->initialized()) {
       ++stats_.imu_refinements;
@@ -177,14 +208,16 @@ void System::RecordTransform(const MapTransform& transform) {
     stats_.imu_confirm_time_s = image_time_s;
     stats_.imu_confirm_scale_sigma = transform.result.scale_sigma;
     spdlog::info(
-        "run: visual-inertial after {:.2f} s of map (scale sigma {:.2f} %), bias gyro ({:.5f}, "
-        "{:.5f}, {:.5f}) accel ({:.4f}, {:.4f}, {:.4f})",
-        transform.map_time_s, 100 * transform.result.scale_sigma, b.gyro.x(), b.gyro.y(),
-        b.gyro.z(), b.accel.x(), b.accel.y(), b.accel.z());
+        "run: visual-inertial after {:.2f} s of map ({:.2f} s after the two-view start, scale "
+        "sigma {:.2f} %), bias gyro ({:.5f}, {:.5f}, {:.5f}) accel ({:.4f}, {:.4f}, {:.4f})",
+        transform.map_time_s, image_time_s - stats_.map_start_time_s,
+        100 * transform.result.scale_sigma, b.gyro.x(), b.gyro.y(), b.gyro.z(), b.accel.x(),
+        b.accel.y(), b.accel.z());
   }
 }
 
 optimize::BAStats System::FullViBundleAdjustment(int window, int iterations, int num_threads) {
+  const double length_before = ChainLength(*map_);
   core::SO3 R_gravity;
   const optimize::BAStats ba =
       vi_initializer_->FullBundleAdjustment(*map_, camera_, g_w_, options_.mapping.ba.residual,
@@ -192,8 +225,8 @@ optimize::BAStats System::FullViBundleAdjustment(int window, int iterations, int
   // The BA's gravity correction turned the world: frame state follows as for a refinement.
   MapTransform tilt;
   tilt.R_new_old = R_gravity;
-  spdlog::debug("run: the VI BA turned gravity by {:.3f} deg",
-                R_gravity.Log().norm() * 180.0 / M_PI);
+  spdlog::debug("run: the VI BA turned gravity by {:.3f} deg and scaled the chain by {:.4f}",
+                R_gravity.Log().norm() * 180.0 / M_PI, ChainLength(*map_) / length_before);
   FollowMapTransform(tilt);
   return ba;
 }
@@ -306,6 +339,9 @@ TrackingResult System::ProcessImage(std::size_t image_index, core::TimestampNs t
 
   if (result.initialized_now) {
     ++stats_.initialisations;
+    if (stats_.initialisations == 1) {
+      stats_.map_start_time_s = 1e-9 * static_cast<double>(t_ns - first_image_ns_);
+    }
     // The initialisation's reference frame is the map's first keyframe: tracked too.
     std::shared_lock lock(map_->mutex());
     const map::KeyframeId first = map_->first_keyframe();

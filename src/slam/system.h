@@ -60,6 +60,9 @@ struct SystemStats {
   int keyframes_mapped = 0;       ///< processed by local mapping (not culled while queued)
   int keyframes_culled = 0;       ///< erased as redundant by local mapping
   int ba_aborted = 0;             ///< local BAs stopped early by a new keyframe
+  /// From the first image to the first map's two-view start (its second view: the first
+  /// frame tracked after the reference; a hover or a slow take-off delays it).
+  double map_start_time_s = 0;
 
   // Visual-inertial mode.
   bool imu_initialized = false;  ///< the visual-inertial phase started

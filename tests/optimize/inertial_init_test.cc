@@ -172,6 +172,60 @@ TEST(InertialInit, NoisyVisualPosesAreEitherAccurateOrFlagged) {
   }
 }
 
+// The keyframe positions' noise as offsets with a prior (model_position_offsets): over noise
+// seeds the scale errors spread as the stated scale sigma says, and keyframes twice as dense
+// give a smaller sigma, as more measurements of the same motion must. The added covariance per
+// interval (the other model) ignores that neighbouring intervals share a keyframe's noise:
+// its sigma grows instead when the keyframes are denser.
+TEST(InertialInit, PositionOffsetsStateAnHonestScaleSigmaThatShrinksWithDenserKeyframes) {
+  const VisualWorld visual;
+  constexpr double kSigmaP = 0.01;
+  constexpr int kSeeds = 12;
+  double median_sigma[2][2];  // [offsets][period]
+  const double periods[2] = {0.2, 0.1};
+  for (int offsets = 0; offsets < 2; ++offsets) {
+    for (int p = 0; p < 2; ++p) {
+      std::vector<double> sigmas;
+      double sum_z2 = 0.0;
+      for (int seed = 0; seed < kSeeds; ++seed) {
+        std::mt19937_64 rng(100 + seed);
+        std::normal_distribution<double> normal;
+        ImuSynthesis imu;
+        imu.bias = TrueBias();
+        imu.seed = 1 + seed;
+        InitScene scene = MakeInitScene(UavTrajectory{}, 3.0, periods[p], imu, visual);
+        for (InertialInitKeyframe& kf : scene.keyframes) {
+          const Eigen::Vector3d noise(normal(rng), normal(rng), normal(rng));
+          kf.T_w_b =
+              core::SE3(kf.T_w_b.so3(), kf.T_w_b.translation() + visual.scale * kSigmaP * noise);
+        }
+        InertialInitOptions options;
+        options.visual_position_sigma_m = kSigmaP;
+        options.model_position_offsets = offsets == 1;
+        options.max_scale_sigma = 1.0;  // judge the sigma, not the gate
+        const InertialInitResult r = InitializeInertial(scene.keyframes, options);
+        SCOPED_TRACE("offsets " + std::to_string(offsets) + ", period " +
+                     std::to_string(periods[p]) + ", seed " + std::to_string(seed) + ": " +
+                     Describe(r, Evaluate(r, scene, visual, imu.bias)));
+        ASSERT_TRUE(r.success);
+        const double z = std::log(r.scale * visual.scale) / r.scale_sigma;
+        sum_z2 += z * z;
+        sigmas.push_back(r.scale_sigma);
+      }
+      std::nth_element(sigmas.begin(), sigmas.begin() + kSeeds / 2, sigmas.end());
+      median_sigma[offsets][p] = sigmas[kSeeds / 2];
+      if (offsets == 1) {
+        // rms of error / sigma near 1: 12 seeds leave a chi-square spread of about +-40 %.
+        const double rms_z = std::sqrt(sum_z2 / kSeeds);
+        EXPECT_GT(rms_z, 0.4) << "period " << periods[p];
+        EXPECT_LT(rms_z, 1.8) << "period " << periods[p];
+      }
+    }
+  }
+  EXPECT_LT(median_sigma[1][1], 0.9 * median_sigma[1][0]);
+  EXPECT_GT(median_sigma[0][1], median_sigma[0][0]);
+}
+
 TEST(InertialInit, HoverIsRejectedForLackOfExcitation) {
   ImuSynthesis imu;
   imu.bias = TrueBias();

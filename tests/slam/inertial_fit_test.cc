@@ -36,9 +36,13 @@ Flight MakeFlight() {
   return f;
 }
 
+// The poses are exact: their stated noise is small in position and rotation alike (the gyro
+// bias comes from the rotations; since the positions' noise is modelled as per-pose offsets
+// they no longer over-inform it, and the solver's 1e-3 rad default left 6.2e-4 rad/s of error).
 InertialFitOptions ExactPoses() {
   InertialFitOptions options;
   options.solver.visual_position_sigma_m = 1e-3;
+  options.solver.visual_rotation_sigma_rad = 1e-5;
   return options;
 }
 

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <random>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "camera/equirectangular.h"
@@ -465,6 +466,37 @@ TEST(LocalMapping, CullsTheRedundantKeyframeOnly) {
   for (const auto& [id, lm] : map->landmarks()) EXPECT_EQ(lm->observations.count(2), 0u);
   // Its landmarks live on in the other keyframes.
   EXPECT_EQ(map->num_landmarks(), scene.points.size());
+}
+
+// Visual-inertial, before the IMU is initialised: the redundant keyframe of the scene above is
+// kept while the map holds no more than min_keyframes_before_culling keyframes (the
+// initialiser needs them), and culled when the limit is lower (its neighbours 0.4 s apart).
+TEST(LocalMapping, KeepsAYoungInertialMapsKeyframesForTheInitialiser) {
+  for (int limit : {5, 4}) {
+    Scene scene;
+    std::unique_ptr<map::Map> map = RedundancyMap(false, &scene);
+    for (map::KeyframeId k = 0; k < 5; ++k) {
+      map::Keyframe* kf = map->mutable_keyframe(k);
+      kf->t_ns = core::SecondsToNs(0.2 * static_cast<double>(k));
+      kf->inertial.emplace();
+      kf->inertial->previous = k == 0 ? map::kNoId : k - 1;
+      kf->inertial->next = k == 4 ? map::kNoId : k + 1;
+    }
+    LocalMapping mapping(map.get(), scene.camera, scene.T_b_c, LocalMappingOptions{});
+    InertialOptions inertial;
+    inertial.enabled = true;
+    inertial.min_keyframes_before_culling = limit;
+    mapping.EnableInertial(inertial, Eigen::Vector3d(0, 0, -9.81), 0.0);
+    mapping.ProcessKeyframe(4);
+    SCOPED_TRACE("limit " + std::to_string(limit));
+    if (limit >= 5) {
+      EXPECT_EQ(mapping.last_stats().culled_keyframes, 0);
+      EXPECT_NE(map->keyframe(2), nullptr);
+    } else {
+      EXPECT_EQ(mapping.last_stats().culled_keyframes, 1);
+      EXPECT_EQ(map->keyframe(2), nullptr);
+    }
+  }
 }
 
 TEST(LocalMapping, KeepsAKeyframeThatSeesPointsMoreFinelyThanOthers) {
