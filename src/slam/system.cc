@@ -217,7 +217,8 @@ void System::RecordTransform(const MapTransform& transform) {
 }
 
 optimize::BAStats System::FullViBundleAdjustment(int window, int iterations, int num_threads) {
-  const double length_before = ChainLength(*map_);
+  const bool debug = spdlog::should_log(spdlog::level::debug);
+  const double length_before = debug ? ChainLength(*map_) : 0;
   core::SO3 R_gravity;
   const optimize::BAStats ba =
       vi_initializer_->FullBundleAdjustment(*map_, camera_, g_w_, options_.mapping.ba.residual,
@@ -225,8 +226,10 @@ optimize::BAStats System::FullViBundleAdjustment(int window, int iterations, int
   // The BA's gravity correction turned the world: frame state follows as for a refinement.
   MapTransform tilt;
   tilt.R_new_old = R_gravity;
-  spdlog::debug("run: the VI BA turned gravity by {:.3f} deg and scaled the chain by {:.4f}",
-                R_gravity.Log().norm() * 180.0 / M_PI, ChainLength(*map_) / length_before);
+  if (debug) {
+    spdlog::debug("run: the VI BA turned gravity by {:.3f} deg and scaled the chain by {:.4f}",
+                  R_gravity.Log().norm() * 180.0 / M_PI, ChainLength(*map_) / length_before);
+  }
   FollowMapTransform(tilt);
   return ba;
 }
