@@ -130,10 +130,11 @@ void System::RunInertialUpdate(bool concurrent) {
   // the VI phase let it run but for their transform.
   std::unique_lock<std::mutex> frames;
   if (concurrent && vi_initializer_->initialized()) frames = std::unique_lock(frame_mutex_);
-  const double length_before = spdlog::should_log(spdlog::level::debug) ? ChainLength(*map_) : 0;
+  const bool debug = spdlog::should_log(spdlog::level::debug);
+  const double length_before = debug ? ChainLength(*map_) : 0;
   const bool unbent =
       vi_initializer_->PrepareRefinement(*map_, camera_, options_.mapping.ba.residual);
-  if (unbent && length_before > 0) {
+  if (debug && unbent) {
     spdlog::debug("run: the visual BA before the refinement scaled the chain by {:.4f}",
                   ChainLength(*map_) / length_before);
   }
@@ -157,10 +158,9 @@ void System::RunInertialUpdate(bool concurrent) {
     spdlog::debug(
         "run: IMU init attempt {} at {:.2f} s: {}, scale {:.4f} (sigma {:.2f} %), gravity sigma "
         "{:.2f} deg, excitation {:.3f} m/s^2",
-        stats_.imu_init_attempts,
-        1e-9 * static_cast<double>(records_.empty() ? 0 : records_.back().t_ns - first_image_ns_),
-        optimize::ToString(last->status), last->scale, 100 * last->scale_sigma,
-        last->gravity_sigma_rad * 180.0 / M_PI, last->acceleration_excitation);
+        stats_.imu_init_attempts, NewestRecordTimeS(), optimize::ToString(last->status),
+        last->scale, 100 * last->scale_sigma, last->gravity_sigma_rad * 180.0 / M_PI,
+        last->acceleration_excitation);
   }
   if (transform) {
     {
@@ -181,9 +181,12 @@ void System::RunInertialUpdate(bool concurrent) {
   stats_.imu_update_ms.push_back(MsSince(start));
 }
 
+double System::NewestRecordTimeS() const {
+  return 1e-9 * static_cast<double>(records_.empty() ? 0 : records_.back().t_ns - first_image_ns_);
+}
+
 void System::RecordTransform(const MapTransform& transform) {
-  const double image_time_s =
-      1e-9 * static_cast<double>(records_.empty() ? 0 : records_.back().t_ns - first_image_ns_);
+  const double image_time_s = NewestRecordTimeS();
   const imu::ImuBias& b = transform.result.bias;
   if (transform.first) {
     stats_.imu_init_scale = transform.scale;

@@ -156,6 +156,8 @@ class System {
   void RunInertialUpdate(bool concurrent);
   /// The stats and log lines of an applied transform.
   void RecordTransform(const MapTransform& transform);
+  /// Seconds from the first image to the newest tracked frame (0 before any).
+  double NewestRecordTimeS() const;
   void FollowMapTransform(const MapTransform& transform);
   /// The initialiser's full VI BA, and its gravity correction followed; with frame_mutex_
   /// held when tracking runs on another thread.
