@@ -120,6 +120,9 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
   ba:                               # VI local BA (paper Eq. 5)
     window: 10                      # keyframes optimised with velocity and biases
     max_fixed_keyframes: 200        # covisible keyframes held fixed
+    fix_edge_state: false           # hold the velocity and biases of the keyframe before the
+                                    # window too (ORB-SLAM3): held, they bent the 120 s flight
+                                    # (Sim3 ATE 0.58 m; free 0.08 m, docs/BENCHMARKS.md)
     max_iterations: 10
     chi2_threshold: 5.991
     stops_on_new_keyframe: false    # a new keyframe does not cut the VI BA short (threaded)

@@ -58,13 +58,15 @@ ViBAProblem GatherViBAProblem(const map::Map& map, map::KeyframeId current,
     }
     chain.push_back(previous);
   }
-  bool oldest_state_free = false;  // the oldest keyframe's velocity and biases
+  // The velocity and biases of the keyframe whose pose is fixed: the one before the window,
+  // free unless fix_edge_state (see there).
+  bool oldest_state_free = !options.fix_edge_state;
   if (fixed == map::kNoId) {
     // The chain reached its start: its oldest keyframe holds the gauge (4 dof are unobservable
     // with an IMU: position and yaw; its pose fixes 6, the extra 2 are the tilt, which
-    // estimate_gravity frees). A local window fixes its velocity and biases too (ORB-SLAM3);
-    // the full BA with estimate_gravity leaves them free, since fixed they would pin the scale
-    // and the biases of the whole chain to the initial guess.
+    // estimate_gravity frees). A local window fixes its velocity and biases too (ORB-SLAM3), the
+    // young map's anchor; the full BA with estimate_gravity leaves them free, since fixed they
+    // would pin the scale and the biases of the whole chain to the initial guess.
     if (chain.size() < 2) return problem;
     fixed = chain.back();
     chain.pop_back();

@@ -29,6 +29,15 @@ struct ViLocalBAOptions {
   /// poses with visual residuals only (ORB-SLAM3 maxFixKF = 200); the ones sharing the most
   /// local landmarks are taken (ties by id).
   int max_fixed_keyframes = 200;
+  /// Also hold the velocity and biases of the keyframe before the window, whose pose is fixed
+  /// (ORB-SLAM3). false leaves them free, tied to the window by the inertial and bias-walk
+  /// residuals of the interval into it. Held, they are a hard prior from an older solve: the
+  /// window must then move at that estimate's velocity, i.e. at the scale the map had then,
+  /// and over a long flight each window pulled its stretch of the map to a different scale.
+  /// 120 s seq02 flight, sequential: local scale (5 s baselines) from +0.9 % to -2.2 %, Sim3
+  /// ATE 0.581 m held; +0.3 to +0.8 %, 0.077 m free (monocular: 0.115 m; docs/BENCHMARKS.md,
+  /// session 10).
+  bool fix_edge_state = false;
   int max_iterations = 10;
   double huber_delta = std::sqrt(5.991);  ///< sigma-weighted pixels, visual residuals only
   double chi2_threshold = 5.991;          ///< 2 dof 95 %: observations above are removed
@@ -65,9 +74,9 @@ struct ViBAProblem {
     std::array<double, 3> v_w{};  ///< m/s, world
     std::array<double, 3> bg{};   ///< rad/s
     std::array<double, 3> ba{};   ///< m/s^2
-    /// The keyframe before the window: v and biases fixed (its pose is fixed in `visual`).
-    /// With estimate_gravity, the chain's oldest keyframe when the window reaches the chain's
-    /// start has a fixed pose only, and fixed = false.
+    /// The keyframe before the window (its pose is fixed in `visual`): its v and biases are
+    /// fixed with fix_edge_state, unless estimate_gravity and the window reaches the chain's
+    /// start. false: they are free.
     bool fixed = false;
   };
   std::vector<State> states;
@@ -84,8 +93,10 @@ struct ViBAProblem {
 
 /// Gathers the problem of ViLocalBundleAdjustment: the window follows inertial->previous from
 /// `current` (keyframes without an inertial state or bad end it); the keyframe before the
-/// window is the fixed state, or, when there is none, the window's oldest keyframe is (so the
-/// problem keeps its gauge; a window of one then yields an empty problem). Local landmarks are
+/// window has the fixed pose (its velocity and biases free unless options.fix_edge_state),
+/// or, when there is none, the window's oldest keyframe has it, with its velocity and biases
+/// fixed unless options.estimate_gravity (so the problem keeps its gauge; a window of one then
+/// yields an empty problem). Local landmarks are
 /// the non-bad ones the window sees; up to options.max_fixed_keyframes other observers of
 /// them enter as fixed poses. Blocks, edges and states come in a fixed order, so the solve is
 /// reproducible. The caller holds map.mutex() (shared suffices).
@@ -111,7 +122,8 @@ void ApplyViBAProblem(const camera::Equirectangular& camera, const core::SE3& T_
 /// Visual-inertial local BA of the window ending at keyframe `current` (see
 /// GatherViBAProblem): per free keyframe pose, velocity, gyro and accel bias (ORB-SLAM3 keeps
 /// one bias per keyframe, linked by bias random-walk residuals); the keyframe before the
-/// window fixed and linked to the window's first by its inertial and bias-walk residuals.
+/// window with its pose fixed and linked to the window's first by its inertial and bias-walk
+/// residuals.
 /// Locking as RunBundleAdjustment: gather under the shared lock, solve with none, write back
 /// under the unique lock; the caller must not hold map.mutex(). Returns empty stats when
 /// `current` is unknown, bad, has no inertial state, or there is nothing to optimise.

@@ -128,7 +128,11 @@ TEST_F(ViLocalBATest, GatherTakesTheTimeWindowAndFixesTheKeyframeBefore) {
   const ViBAProblem problem = GatherViBAProblem(*vi.scene.map, vi.ids.back(), options);
   ASSERT_EQ(problem.states.size(), 11u);
   ASSERT_EQ(problem.inertial_edges.size(), 10u);
-  EXPECT_TRUE(problem.states[0].fixed);
+  // By default only the pose of the keyframe before the window is fixed; fix_edge_state holds
+  // its velocity and biases too (ORB-SLAM3).
+  EXPECT_FALSE(problem.states[0].fixed);
+  options.fix_edge_state = true;
+  EXPECT_TRUE(GatherViBAProblem(*vi.scene.map, vi.ids.back(), options).states[0].fixed);
   EXPECT_EQ(problem.visual.poses[problem.states[0].pose].id, vi.ids[kKeyframes - 11]);
   for (std::size_t k = 1; k < problem.states.size(); ++k) {
     EXPECT_FALSE(problem.states[k].fixed);
@@ -152,8 +156,10 @@ TEST_F(ViLocalBATest, RecoversPerturbedStatesAndKeepsFixedOnesNoiseFree) {
   const std::vector<map::LandmarkId> landmarks = Perturb(vi, window, 5);
   const Snapshot before_snapshot = Take(*vi.scene.map);
   const StateErrors before = ErrorsOf(vi, window, landmarks);
-  const BAStats stats = ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_,
-                                                kGravityW, ViLocalBAOptions{});
+  ViLocalBAOptions options;
+  options.fix_edge_state = true;  // so that nothing outside the window may move
+  const BAStats stats =
+      ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, options);
   const StateErrors after = ErrorsOf(vi, window, landmarks);
   Record("before", before);
   Record("after", after);
@@ -182,25 +188,78 @@ TEST_F(ViLocalBATest, RecoversPerturbedStatesAndKeepsFixedOnesNoiseFree) {
   }
 }
 
+// The keyframe before the window carries the velocity of an older solve, 3 % too fast, as
+// when the map has since been rescaled or its scale has drifted. Held fixed (ORB-SLAM3), that
+// velocity drags the window along through the interval into it; left free, the window and
+// the IMU correct it, and the window stays on the truth the noise-free scene defines.
+TEST_F(ViLocalBATest, AFreeEdgeStateLetsTheWindowLeaveAnOlderVelocity) {
+  SceneOptions scene_options;
+  scene_options.noise_px = 0.0;
+  StateErrors fixed_edge, free_edge;
+  double edge_velocity_error_free = 0.0;
+  for (const bool fix : {true, false}) {
+    ViScene vi = Make(scene_options);
+    const std::vector<map::KeyframeId> window = Window(vi);
+    const map::KeyframeId edge = vi.ids[kKeyframes - 11];
+    map::KeyframeInertial& inertial = *vi.scene.map->mutable_keyframe(edge)->inertial;
+    inertial.v_w = 1.03 * vi.v_w_true.at(edge);
+    const std::vector<map::LandmarkId> landmarks = Perturb(vi, window, 5);
+    ViLocalBAOptions options;
+    options.fix_edge_state = fix;
+    ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, options);
+    (fix ? fixed_edge : free_edge) = ErrorsOf(vi, window, landmarks);
+    if (!fix) {
+      edge_velocity_error_free =
+          (vi.scene.map->keyframe(edge)->inertial->v_w - vi.v_w_true.at(edge)).norm();
+    }
+  }
+  Record("fixed_edge", fixed_edge);
+  Record("free_edge", free_edge);
+  RecordProperty("edge_velocity_error_free_mps", std::to_string(edge_velocity_error_free));
+  // The edge velocity is 0.06 m/s off (2 m/s). Measured: fixed 0.14 m, 0.05 m/s; free 6e-5 m,
+  // 2e-5 m/s, edge 2e-5 m/s.
+  EXPECT_GT(fixed_edge.velocity_mps, 0.005);
+  EXPECT_LT(free_edge.velocity_mps, 1e-3);
+  EXPECT_LT(free_edge.position_m, 1e-3);
+  EXPECT_LT(free_edge.velocity_mps, 0.1 * fixed_edge.velocity_mps);
+  EXPECT_LT(edge_velocity_error_free, 1e-3);
+}
+
 TEST_F(ViLocalBATest, RecoversStatesWithPixelNoise) {
-  ViScene vi = Make({});
-  const std::vector<map::KeyframeId> window = Window(vi);
-  const std::vector<map::LandmarkId> landmarks = Perturb(vi, window, 7);
-  const StateErrors before = ErrorsOf(vi, window, landmarks);
-  const BAStats stats = ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_,
-                                                kGravityW, ViLocalBAOptions{});
-  const StateErrors after = ErrorsOf(vi, window, landmarks);
-  Record("before", before);
-  Record("after", after);
-  EXPECT_EQ(stats.keyframes, 10);
-  EXPECT_LT(stats.final_cost, stats.initial_cost);
-  // 0.5 px noise. Measured: 5e-4 m, 2e-3 deg, 3e-4 m/s, 2e-5 rad/s, 5e-5 m/s^2, 0.023 m.
-  EXPECT_LT(after.position_m, 0.005);
-  EXPECT_LT(after.rotation_deg, 0.01);
-  EXPECT_LT(after.velocity_mps, 0.003);
-  EXPECT_LT(after.gyro_bias, 2e-4);
-  EXPECT_LT(after.accel_bias, 1e-3);
-  EXPECT_LT(after.point_m, 0.3 * before.point_m);
+  for (const bool fix_edge : {true, false}) {
+    SCOPED_TRACE(fix_edge ? "edge state fixed" : "edge state free");
+    ViScene vi = Make({});
+    const std::vector<map::KeyframeId> window = Window(vi);
+    const std::vector<map::LandmarkId> landmarks = Perturb(vi, window, 7);
+    const StateErrors before = ErrorsOf(vi, window, landmarks);
+    ViLocalBAOptions options;
+    options.fix_edge_state = fix_edge;
+    const BAStats stats =
+        ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, options);
+    const StateErrors after = ErrorsOf(vi, window, landmarks);
+    Record(fix_edge ? "fixed_edge_before" : "free_edge_before", before);
+    Record(fix_edge ? "fixed_edge_after" : "free_edge_after", after);
+    EXPECT_EQ(stats.keyframes, 10);
+    EXPECT_LT(stats.final_cost, stats.initial_cost);
+    EXPECT_LT(after.point_m, 0.3 * before.point_m);
+    if (fix_edge) {
+      // 0.5 px noise; the true state before the window anchors the biases. Measured: 5e-4 m,
+      // 2e-3 deg, 3e-4 m/s, 2e-5 rad/s, 5e-5 m/s^2, 0.023 m.
+      EXPECT_LT(after.position_m, 0.005);
+      EXPECT_LT(after.rotation_deg, 0.01);
+      EXPECT_LT(after.velocity_mps, 0.003);
+      EXPECT_LT(after.gyro_bias, 2e-4);
+      EXPECT_LT(after.accel_bias, 1e-3);
+    } else {
+      // Only the window's 5 s observe the biases. Measured: 1e-3 m, 0.0098 deg, 7e-4 m/s,
+      // 7e-5 rad/s, 1.6e-3 m/s^2, 0.023 m.
+      EXPECT_LT(after.position_m, 0.005);
+      EXPECT_LT(after.rotation_deg, 0.03);
+      EXPECT_LT(after.velocity_mps, 0.003);
+      EXPECT_LT(after.gyro_bias, 3e-4);
+      EXPECT_LT(after.accel_bias, 5e-3);
+    }
+  }
 }
 
 // The scene's IMU is exact and its pixels carry 2 px of noise: the less the visual residuals
@@ -215,6 +274,7 @@ TEST_F(ViLocalBATest, VisualNoiseWeighsThePixelsAgainstTheImu) {
     ViLocalBAOptions options;
     options.visual_noise_px = visual_noise_px;
     options.remove_outliers = false;  // the same observations at every weight
+    options.fix_edge_state = true;    // the true state before the window: the IMU's anchor
     ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, options);
     return ErrorsOf(vi, window, landmarks).position_m;
   };

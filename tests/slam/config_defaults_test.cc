@@ -46,6 +46,7 @@ TEST(ConfigDefaultsTest, TheViFileShowsTheInertialDefaults) {
   EXPECT_EQ(read.init.solver.max_gravity_sigma_rad, defaults.init.solver.max_gravity_sigma_rad);
   EXPECT_EQ(read.ba.window, defaults.ba.window);
   EXPECT_EQ(read.ba.max_fixed_keyframes, defaults.ba.max_fixed_keyframes);
+  EXPECT_EQ(read.ba.fix_edge_state, defaults.ba.fix_edge_state);
   EXPECT_EQ(read.ba.max_iterations, defaults.ba.max_iterations);
   EXPECT_EQ(read.pose.rounds, defaults.pose.rounds);
 }
