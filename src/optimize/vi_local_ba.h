@@ -74,9 +74,9 @@ struct ViBAProblem {
     std::array<double, 3> v_w{};  ///< m/s, world
     std::array<double, 3> bg{};   ///< rad/s
     std::array<double, 3> ba{};   ///< m/s^2
-    /// The keyframe before the window (its pose is fixed in `visual`): its v and biases are
-    /// fixed with fix_edge_state, unless estimate_gravity and the window reaches the chain's
-    /// start. false: they are free.
+    /// The state whose pose is fixed in `visual` (states[0]) holds its v and biases too: the
+    /// keyframe before the window with fix_edge_state, the chain's oldest keyframe when the
+    /// window reaches it unless estimate_gravity.
     bool fixed = false;
   };
   std::vector<State> states;
@@ -96,10 +96,10 @@ struct ViBAProblem {
 /// window has the fixed pose (its velocity and biases free unless options.fix_edge_state),
 /// or, when there is none, the window's oldest keyframe has it, with its velocity and biases
 /// fixed unless options.estimate_gravity (so the problem keeps its gauge; a window of one then
-/// yields an empty problem). Local landmarks are
-/// the non-bad ones the window sees; up to options.max_fixed_keyframes other observers of
-/// them enter as fixed poses. Blocks, edges and states come in a fixed order, so the solve is
-/// reproducible. The caller holds map.mutex() (shared suffices).
+/// yields an empty problem). Local landmarks are the non-bad ones the window sees; up to
+/// options.max_fixed_keyframes other observers of them enter as fixed poses. Blocks, edges and
+/// states come in a fixed order, so the solve is reproducible. The caller holds map.mutex()
+/// (shared suffices).
 ViBAProblem GatherViBAProblem(const map::Map& map, map::KeyframeId current,
                               const ViLocalBAOptions& options);
 

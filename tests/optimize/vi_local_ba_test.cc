@@ -149,41 +149,48 @@ TEST_F(ViLocalBATest, GatherTakesTheTimeWindowAndFixesTheKeyframeBefore) {
 }
 
 TEST_F(ViLocalBATest, RecoversPerturbedStatesAndKeepsFixedOnesNoiseFree) {
-  SceneOptions scene_options;
-  scene_options.noise_px = 0.0;
-  ViScene vi = Make(scene_options);
-  const std::vector<map::KeyframeId> window = Window(vi);
-  const std::vector<map::LandmarkId> landmarks = Perturb(vi, window, 5);
-  const Snapshot before_snapshot = Take(*vi.scene.map);
-  const StateErrors before = ErrorsOf(vi, window, landmarks);
-  ViLocalBAOptions options;
-  options.fix_edge_state = true;  // so that nothing outside the window may move
-  const BAStats stats =
-      ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, options);
-  const StateErrors after = ErrorsOf(vi, window, landmarks);
-  Record("before", before);
-  Record("after", after);
-  EXPECT_EQ(stats.keyframes, 10);
-  EXPECT_GE(stats.fixed_keyframes, 1);
-  EXPECT_GT(before.position_m, 0.1);
-  EXPECT_GT(before.velocity_mps, 0.2);
-  // Noise-free pixels and IMU: the truth is the minimum.
-  // Measured: ~1e-5 m, 2e-5 deg, 1e-5 m/s, 1e-8 rad/s, 2e-6 m/s^2, 2e-5 m.
-  EXPECT_LT(after.position_m, 1e-4);
-  EXPECT_LT(after.rotation_deg, 1e-3);
-  EXPECT_LT(after.velocity_mps, 1e-4);
-  EXPECT_LT(after.gyro_bias, 1e-5);
-  EXPECT_LT(after.accel_bias, 1e-4);
-  EXPECT_LT(after.point_m, 1e-4);
-  EXPECT_EQ(stats.outliers_removed, 0);
-  // The keyframes outside the window (the fixed one before it included) did not move.
-  const Snapshot after_snapshot = Take(*vi.scene.map);
-  const std::size_t per_keyframe = 16;
-  for (int k = 0; k < kKeyframes - 10; ++k) {
-    for (std::size_t a = 0; a < per_keyframe; ++a) {
-      EXPECT_EQ(after_snapshot.values[k * per_keyframe + a],
-                before_snapshot.values[k * per_keyframe + a])
-          << "keyframe " << k;
+  for (const bool fix_edge : {true, false}) {
+    SCOPED_TRACE(fix_edge ? "edge state fixed" : "edge state free");
+    SceneOptions scene_options;
+    scene_options.noise_px = 0.0;
+    ViScene vi = Make(scene_options);
+    const std::vector<map::KeyframeId> window = Window(vi);
+    const std::vector<map::LandmarkId> landmarks = Perturb(vi, window, 5);
+    const Snapshot before_snapshot = Take(*vi.scene.map);
+    const StateErrors before = ErrorsOf(vi, window, landmarks);
+    ViLocalBAOptions options;
+    options.fix_edge_state = fix_edge;
+    const BAStats stats =
+        ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, options);
+    const StateErrors after = ErrorsOf(vi, window, landmarks);
+    Record(fix_edge ? "fixed_edge_before" : "free_edge_before", before);
+    Record(fix_edge ? "fixed_edge_after" : "free_edge_after", after);
+    EXPECT_EQ(stats.keyframes, 10);
+    EXPECT_GE(stats.fixed_keyframes, 1);
+    EXPECT_GT(before.position_m, 0.1);
+    EXPECT_GT(before.velocity_mps, 0.2);
+    // Noise-free pixels and IMU: the truth is the minimum.
+    // Measured: ~1e-5 m, 2e-5 deg, 1e-5 m/s, 1e-8 rad/s, 2e-6 m/s^2, 2e-5 m.
+    EXPECT_LT(after.position_m, 1e-4);
+    EXPECT_LT(after.rotation_deg, 1e-3);
+    EXPECT_LT(after.velocity_mps, 1e-4);
+    EXPECT_LT(after.gyro_bias, 1e-5);
+    EXPECT_LT(after.accel_bias, 1e-4);
+    EXPECT_LT(after.point_m, 1e-4);
+    EXPECT_EQ(stats.outliers_removed, 0);
+    // The keyframes outside the window did not move: the poses of all of them (the one before
+    // the window included), and the velocities and biases of all but that one, whose are free
+    // unless fix_edge_state.
+    const Snapshot after_snapshot = Take(*vi.scene.map);
+    const int per_keyframe = 16, pose_values = 7;
+    const int edge = kKeyframes - 11;
+    for (int k = 0; k < kKeyframes - 10; ++k) {
+      const int held = (k == edge && !fix_edge) ? pose_values : per_keyframe;
+      for (int a = 0; a < held; ++a) {
+        EXPECT_EQ(after_snapshot.values[k * per_keyframe + a],
+                  before_snapshot.values[k * per_keyframe + a])
+            << "keyframe " << k;
+      }
     }
   }
 }
