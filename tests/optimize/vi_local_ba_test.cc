@@ -119,6 +119,18 @@ class ViLocalBATest : public ::testing::Test {
   static std::vector<map::KeyframeId> Window(const ViScene& vi) {
     return {vi.ids.end() - 10, vi.ids.end()};
   }
+  // The default VI local BA of that window, with the velocity and biases of the keyframe
+  // before it held (fix_edge) or free.
+  BAStats SolveWindow(ViScene& vi, bool fix_edge) const {
+    ViLocalBAOptions options;
+    options.fix_edge_state = fix_edge;
+    return ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW,
+                                   options);
+  }
+  static void RecordByEdge(bool fix_edge, const StateErrors& before, const StateErrors& after) {
+    Record(fix_edge ? "fixed_edge_before" : "free_edge_before", before);
+    Record(fix_edge ? "fixed_edge_after" : "free_edge_after", after);
+  }
 };
 
 TEST_F(ViLocalBATest, GatherTakesTheTimeWindowAndFixesTheKeyframeBefore) {
@@ -158,13 +170,9 @@ TEST_F(ViLocalBATest, RecoversPerturbedStatesAndKeepsFixedOnesNoiseFree) {
     const std::vector<map::LandmarkId> landmarks = Perturb(vi, window, 5);
     const Snapshot before_snapshot = Take(*vi.scene.map);
     const StateErrors before = ErrorsOf(vi, window, landmarks);
-    ViLocalBAOptions options;
-    options.fix_edge_state = fix_edge;
-    const BAStats stats =
-        ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, options);
+    const BAStats stats = SolveWindow(vi, fix_edge);
     const StateErrors after = ErrorsOf(vi, window, landmarks);
-    Record(fix_edge ? "fixed_edge_before" : "free_edge_before", before);
-    Record(fix_edge ? "fixed_edge_after" : "free_edge_after", after);
+    RecordByEdge(fix_edge, before, after);
     EXPECT_EQ(stats.keyframes, 10);
     EXPECT_GE(stats.fixed_keyframes, 1);
     EXPECT_GT(before.position_m, 0.1);
@@ -211,9 +219,7 @@ TEST_F(ViLocalBATest, AFreeEdgeStateLetsTheWindowLeaveAnOlderVelocity) {
     map::KeyframeInertial& inertial = *vi.scene.map->mutable_keyframe(edge)->inertial;
     inertial.v_w = 1.03 * vi.v_w_true.at(edge);
     const std::vector<map::LandmarkId> landmarks = Perturb(vi, window, 5);
-    ViLocalBAOptions options;
-    options.fix_edge_state = fix;
-    ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, options);
+    SolveWindow(vi, fix);
     (fix ? fixed_edge : free_edge) = ErrorsOf(vi, window, landmarks);
     if (!fix) {
       edge_velocity_error_free =
@@ -239,13 +245,9 @@ TEST_F(ViLocalBATest, RecoversStatesWithPixelNoise) {
     const std::vector<map::KeyframeId> window = Window(vi);
     const std::vector<map::LandmarkId> landmarks = Perturb(vi, window, 7);
     const StateErrors before = ErrorsOf(vi, window, landmarks);
-    ViLocalBAOptions options;
-    options.fix_edge_state = fix_edge;
-    const BAStats stats =
-        ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, options);
+    const BAStats stats = SolveWindow(vi, fix_edge);
     const StateErrors after = ErrorsOf(vi, window, landmarks);
-    Record(fix_edge ? "fixed_edge_before" : "free_edge_before", before);
-    Record(fix_edge ? "fixed_edge_after" : "free_edge_after", after);
+    RecordByEdge(fix_edge, before, after);
     EXPECT_EQ(stats.keyframes, 10);
     EXPECT_LT(stats.final_cost, stats.initial_cost);
     EXPECT_LT(after.point_m, 0.3 * before.point_m);
