@@ -70,7 +70,8 @@ void RunImuFit(const ImuFitArgs& args) {
   std::cout << (args.ground_truth ? "ground truth" : "poses") << ", " << poses.size()
             << " poses over " << span_s << " s: " << optimize::ToString(r.status) << "\n"
             << "  scale " << r.scale << " (sigma " << 100 * r.scale_sigma << " %), normalised cost "
-            << r.normalized_cost << "\n"
+            << r.normalized_cost << ", " << r.iterations << " iterations in " << r.solve_time_s
+            << " s\n"
             << "  bias accel (" << r.bias.accel.transpose() << ") m/s^2, gyro ("
             << r.bias.gyro.transpose() << ") rad/s\n";
   if (!args.json.empty()) {
@@ -81,6 +82,8 @@ void RunImuFit(const ImuFitArgs& args) {
     j["scale"] = r.scale;
     j["scale_sigma"] = r.scale_sigma;
     j["normalized_cost"] = r.normalized_cost;
+    j["iterations"] = r.iterations;
+    j["solve_time_s"] = r.solve_time_s;
     j["bias_accel"] = {r.bias.accel.x(), r.bias.accel.y(), r.bias.accel.z()};
     j["bias_gyro"] = {r.bias.gyro.x(), r.bias.gyro.y(), r.bias.gyro.z()};
     std::ofstream out(args.json);
