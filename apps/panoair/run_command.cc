@@ -1,5 +1,6 @@
 // panoair run: SLAM on one sequence. Writes trajectory.txt (every tracked frame),
-// keyframes.txt (TUM, body frame in world) and stats.json (counts, per-module timings).
+// keyframes.txt (TUM, body frame in world), stats.json (counts, per-module timings) and, on
+// request, landmarks.txt (the map's points in the same world).
 
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
@@ -19,6 +20,7 @@
 #include "io/sequence_reader.h"
 #include "io/tum.h"
 #include "slam/config.h"
+#include "slam/landmark_export.h"
 #include "slam/sequence_feed.h"
 #include "slam/system.h"
 
@@ -34,6 +36,7 @@ struct RunArgs {
   bool sequential = false;
   bool quiet = false;
   bool real_time = false;
+  bool landmarks = false;
 };
 
 nlohmann::json TimingJson(std::vector<double> ms) {
@@ -120,6 +123,7 @@ void RunSlam(const RunArgs& args) {
   const std::vector<io::StampedPose> keyframes = system.KeyframeTrajectory();
   io::WriteTum(args.output / "trajectory.txt", frames);
   io::WriteTum(args.output / "keyframes.txt", keyframes);
+  if (args.landmarks) slam::WriteLandmarks(system.map(), args.output / "landmarks.txt");
 
   const slam::SystemStats st = system.stats();
   nlohmann::json j;
@@ -213,6 +217,8 @@ void AddRunCommand(CLI::App& root) {
                 "local mapping runs inline after each keyframe, not on its own thread: "
                 "the same result every run");
   sub->add_flag("--quiet", args->quiet, "no progress line");
+  sub->add_flag("--landmarks", args->landmarks,
+                "also write OUTPUT/landmarks.txt: x y z, observations, first observer's time (s)");
   sub->add_flag("--real-time", args->real_time,
                 "hand images over at the camera's rate (its timestamps on the wall clock), as a "
                 "live camera does: with --stride 3, 10 images/s; a late image is still processed");
