@@ -72,9 +72,10 @@ RecoveredRotation RecoverRotation(const sim::Simulator& simulator, double t_s,
 
 // A cloudy city flight at 30 m, the scenario whose SLAM runs exaggerated the tilt by 0.3-1.1 %:
 // tilting the camera by 2 degrees about its two horizontal axes at four places of the flight.
-// Measured (session 11): per pair at most 0.03 deg off (about 800 inliers, 0.5-1.2 px of
-// keypoint noise), and along the rotation axis 1.0005 of the true angle on average over the
-// eight pairs. A 1 % exaggeration would be 0.02 deg on every pair, all of one sign.
+// Measured (session 11): per pair at most 0.027 deg off (729-832 inliers), and along the
+// rotation axis 0.9949-1.0060 of the true angle, 1.0017 on average over the eight pairs (a
+// standard error of about 0.0014). A 1 % exaggeration would be 0.02 deg on every pair, all of
+// one sign: the test fails with the truth scaled by 1.01.
 TEST(RenderedRotationE2E, OrbBearingsRecoverACameraTiltWithoutBias) {
   const sim::Scenario scenario =
       sim::LoadScenario(fs::path(PANOAIR_SOURCE_DIR) / "scenarios/panoair-like/seq02.yaml", 0.4);
