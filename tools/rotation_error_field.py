@@ -20,29 +20,13 @@ import sys
 
 import numpy as np
 
-
-def quat_to_matrix(q):  # x y z w
-    x, y, z, w = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+from pose_files import estimate_with_truth, quat_to_matrix, umeyama
 
 
 def log_rotation(r):
     angle = math.acos(max(-1.0, min(1.0, (np.trace(r) - 1) / 2)))
     v = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
     return v * 0.5 if angle < 1e-9 else v * angle / (2 * math.sin(angle))
-
-
-def umeyama(p_est, p_gt, with_scale):
-    m_est, m_gt = p_est.mean(0), p_gt.mean(0)
-    u, d, vt = np.linalg.svd((p_gt - m_gt).T @ (p_est - m_est))
-    s = np.eye(3)
-    if np.linalg.det(u) * np.linalg.det(vt) < 0:
-        s[2, 2] = -1
-    r = u @ s @ vt
-    c = np.trace(np.diag(d) @ s) / np.sum((p_est - m_est) ** 2) if with_scale else 1.0
-    return r, c, m_est, m_gt
 
 
 def regress(target, x):
@@ -55,14 +39,7 @@ def regress(target, x):
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
-    est = np.loadtxt(sys.argv[1], ndmin=2)
-    gt = np.loadtxt(sys.argv[2] + '/state_groundtruth_estimate0/data.csv', delimiter=',',
-                    comments='#', ndmin=2)
-    t_gt = gt[:, 0] * 1e-9
-    idx = np.clip(np.searchsorted(t_gt, est[:, 0] - 1e-6), 0, len(t_gt) - 1)
-    if np.max(np.abs(t_gt[idx] - est[:, 0])) > 0.002:
-        sys.exit('no ground truth within 2 ms of some estimated pose')
-    g = gt[idx]
+    est, g = estimate_with_truth(sys.argv[1], sys.argv[2])
     t = est[:, 0]
     p_est, p_gt = est[:, 1:4], g[:, 1:4]
 

@@ -22,12 +22,7 @@ import sys
 
 import numpy as np
 
-
-def quat_to_matrix(q):  # x y z w
-    x, y, z, w = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+from pose_files import estimate_with_truth, quat_to_matrix, umeyama
 
 
 def matrix_to_quat(m):  # x y z w
@@ -44,22 +39,10 @@ def yaw_rotation(m):
 
 
 def main():
-    est = np.loadtxt(sys.argv[1], ndmin=2)
-    gt = np.loadtxt(sys.argv[2] + '/state_groundtruth_estimate0/data.csv', delimiter=',',
-                    comments='#', ndmin=2)
-    t_gt = gt[:, 0] * 1e-9
-    idx = np.clip(np.searchsorted(t_gt, est[:, 0] - 1e-6), 0, len(t_gt) - 1)
-    if np.max(np.abs(t_gt[idx] - est[:, 0])) > 0.002:
-        sys.exit('no ground truth within 2 ms of some estimated pose')
-    g = gt[idx]
+    est, g = estimate_with_truth(sys.argv[1], sys.argv[2])
     # SE3 fit of the estimated positions to the true ones (Umeyama, no scale).
     p_est, p_gt = est[:, 1:4], g[:, 1:4]
-    m_est, m_gt = p_est.mean(0), p_gt.mean(0)
-    u, _, vt = np.linalg.svd((p_gt - m_gt).T @ (p_est - m_est))
-    s = np.eye(3)
-    if np.linalg.det(u) * np.linalg.det(vt) < 0:
-        s[2, 2] = -1
-    r_align = u @ s @ vt
+    r_align, _, m_est, m_gt = umeyama(p_est, p_gt, with_scale=False)
     p_est_aligned = (p_est - m_est) @ r_align.T + m_gt
     r_est = [r_align @ quat_to_matrix(q) for q in est[:, 4:8]]
     r_gt = [quat_to_matrix(q) for q in g[:, [5, 6, 7, 4]]]
