@@ -74,8 +74,9 @@ RecoveredRotation RecoverRotation(const sim::Simulator& simulator, double t_s,
 // tilting the camera by 2 degrees about its two horizontal axes at four places of the flight.
 // Measured (session 11): per pair at most 0.027 deg off (729-832 inliers), and along the
 // rotation axis 0.9949-1.0060 of the true angle, 1.0017 on average over the eight pairs (a
-// standard error of about 0.0014). A 1 % exaggeration would be 0.02 deg on every pair, all of
-// one sign: the test fails with the truth scaled by 1.01.
+// standard error of about 0.0014; the bound on the mean is 3.5 of them). A 1 % exaggeration
+// would be 0.02 deg on every pair, all of one sign: the test fails with the truth scaled by
+// 1.01.
 TEST(RenderedRotationE2E, OrbBearingsRecoverACameraTiltWithoutBias) {
   const sim::Scenario scenario =
       sim::LoadScenario(fs::path(PANOAIR_SOURCE_DIR) / "scenarios/panoair-like/seq02.yaml", 0.4);
@@ -97,7 +98,7 @@ TEST(RenderedRotationE2E, OrbBearingsRecoverACameraTiltWithoutBias) {
       ++pairs;
     }
   }
-  EXPECT_NEAR(sum_ratio / pairs, 1.0, 0.003);
+  EXPECT_NEAR(sum_ratio / pairs, 1.0, 0.005);
 }
 
 }  // namespace
