@@ -86,6 +86,23 @@ void BM_OrbExtract1280x640(benchmark::State& state) {
 }
 BENCHMARK(BM_OrbExtract1280x640)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
+// Argument: OrbExtractorOptions::subpixel_radius (0 = off), one OpenCV thread: what the
+// sub-pixel refinement of the corners adds to an extraction.
+void BM_OrbExtractSubpixel(benchmark::State& state) {
+  const Frames& f = SharedFrames();
+  feature::OrbExtractorOptions options;
+  options.subpixel_radius = static_cast<int>(state.range(0));
+  const feature::OrbExtractor extractor(f.camera, options);
+  const int threads_before = cv::getNumThreads();
+  cv::setNumThreads(1);
+  for (auto _ : state) {
+    feature::FeatureSet set = extractor.Extract(f.image_a);
+    benchmark::DoNotOptimize(set.keypoints.data());
+  }
+  cv::setNumThreads(threads_before);
+}
+BENCHMARK(BM_OrbExtractSubpixel)->Arg(0)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
 void BM_MatchBruteForce(benchmark::State& state) {
   const Frames& f = SharedFrames();
   std::size_t matches = 0;

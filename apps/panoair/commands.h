@@ -12,5 +12,6 @@ void AddSimCommand(CLI::App& root);
 void AddDeadReckonCommand(CLI::App& root);
 void AddImuFitCommand(CLI::App& root);
 void AddRunCommand(CLI::App& root);
+void AddTruthBaCommand(CLI::App& root);
 
 }  // namespace panoair::app

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   panoair::app::AddSimCommand(root);
   panoair::app::AddDeadReckonCommand(root);
   panoair::app::AddImuFitCommand(root);
+  panoair::app::AddTruthBaCommand(root);
   panoair::app::AddRunCommand(root);
 
   try {

@@ -21,6 +21,10 @@ namespace {
 constexpr int kPad = 26;
 constexpr int kPatchSize = 31;
 constexpr int kOrientationRadius = kPatchSize / 2;
+// FAST keeps a pixel inside the corner, about 1.4 pixels (one diagonal step) from its apex
+// (OrbExtractor.SubpixelRefinementPutsKeypointsOnTheCorners): a refinement may move that far
+// and more, but not out of its window.
+constexpr double kMaxSubpixelShift = 2.5;
 // cv::ORB drops provided keypoints closer than this to its input's border; with kPad of real
 // border around every core pixel the filter never fires.
 constexpr int kOrbEdgeThreshold = 19;
@@ -58,6 +62,35 @@ cv::Rect CellRegion(const SphereCellGrid& grid, int cell, const ErpLevel& level)
   return cv::Rect(u_begin, v_begin, u_end - u_begin + 1, v_end - v_begin + 1);
 }
 
+// Sub-pixel corner positions (OrbExtractorOptions::subpixel_radius) as offsets from the FAST
+// pixels, in level pixels. cv::cornerSubPix solves for the point q with sum_p g_p g_p^T (q - p)
+// = 0 over the window's gradients g_p (Foerstner and Guelch 1987): the apex of a corner, the
+// centre of a blob. Along a straight edge that system is near singular and q slides along the
+// edge, so an offset over kMaxSubpixelShift on either axis (or off the level's rows) keeps the
+// FAST pixel. (Also keeping it where the window's structure tensor is ill-conditioned or weak,
+// or refining on level 0 instead, measured worse: docs/BENCHMARKS.md, session 12.) The window
+// reads the padded level, so corners at the seam or a pole see the sphere.
+std::vector<Eigen::Vector2d> SubpixelOffsets(const ErpLevel& level,
+                                             const std::vector<cv::KeyPoint>& keypoints,
+                                             int radius) {
+  std::vector<Eigen::Vector2d> offsets(keypoints.size(), Eigen::Vector2d::Zero());
+  if (radius <= 0 || keypoints.empty()) return offsets;
+  std::vector<cv::Point2f> points;
+  points.reserve(keypoints.size());
+  for (const cv::KeyPoint& kp : keypoints) points.push_back(kp.pt);
+  cv::cornerSubPix(level.padded, points, cv::Size(radius, radius), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 10, 0.01));
+  for (std::size_t k = 0; k < keypoints.size(); ++k) {
+    const Eigen::Vector2d d(points[k].x - keypoints[k].pt.x, points[k].y - keypoints[k].pt.y);
+    const double v = keypoints[k].pt.y - level.pad + d.y();
+    if (d.allFinite() && d.cwiseAbs().maxCoeff() <= kMaxSubpixelShift && v >= 0.0 &&
+        v <= level.height - 1) {
+      offsets[k] = d;
+    }
+  }
+  return offsets;
+}
+
 }  // namespace
 
 void OrbExtractorOptions::Check() const {
@@ -70,6 +103,7 @@ void OrbExtractorOptions::Check() const {
   Require(features_per_cell >= 1.0, "features_per_cell must be >= 1");
   Require(spacing_factor >= 0.0 && spacing_factor <= 2.0, "spacing_factor must be in [0, 2]");
   Require(mask_margin_px >= 0 && mask_margin_px <= 64, "mask_margin_px must be in [0, 64]");
+  Require(subpixel_radius >= 0 && subpixel_radius <= 8, "subpixel_radius must be in [0, 8]");
   for (const RowBand& band : masked_row_bands) {
     Require(band.v_begin >= 0.0 && band.v_begin < band.v_end && band.v_end <= 1.0,
             "masked_row_bands needs 0 <= v_begin < v_end <= 1 (fractions of the height)");
@@ -290,10 +324,14 @@ FeatureSet OrbExtractor::Extract(const cv::Mat& image) const {
     if (descriptors.rows != static_cast<int>(cv_keypoints.size())) {
       throw std::logic_error("OrbExtractor: descriptor rows do not match keypoints");
     }
-    for (const cv::KeyPoint& kp : cv_keypoints) {
+    const std::vector<Eigen::Vector2d> offsets =
+        SubpixelOffsets(level, cv_keypoints, options_.subpixel_radius);
+    for (std::size_t k = 0; k < cv_keypoints.size(); ++k) {
+      const cv::KeyPoint& kp = cv_keypoints[k];
       const LevelCorner& corner = corners[chosen[kp.class_id]];
       Keypoint keypoint;
-      const Eigen::Vector2d uv0 = level.ToLevel0(corner.u, corner.v);
+      const Eigen::Vector2d uv0 =
+          level.ToLevel0(corner.u + offsets[k].x(), corner.v + offsets[k].y());
       keypoint.uv = Eigen::Vector2d(camera_.WrapU(uv0.x()), uv0.y());
       keypoint.bearing_c = camera_.Unproject(keypoint.uv);
       keypoint.level = l;

@@ -33,6 +33,13 @@ struct OrbExtractorOptions {
   /// Keypoints stay this many level-0 pixels away from any masked pixel (the edge of a masked
   /// body is a corner that moves with the camera, not with the world).
   int mask_margin_px = 0;
+  /// > 0: each FAST corner is refined to sub-pixel precision on its level (cv::cornerSubPix,
+  /// Foerstner's point where the patch's gradients are orthogonal to the lines joining it,
+  /// over a (2 r + 1)^2 window of radius r = subpixel_radius level pixels). FAST keeps the
+  /// pixel of the highest score, about 1.4 level pixels inside the corner, and a level pixel is
+  /// eta^level level-0 pixels wide: the same corner seen on two levels moves by up to 5 pixels,
+  /// which bent the seq02 maps (docs/BENCHMARKS.md, session 12). 0: integer FAST positions.
+  int subpixel_radius = 0;
 
   /// Throws std::invalid_argument naming the first option out of range.
   void Check() const;

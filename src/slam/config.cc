@@ -28,6 +28,7 @@ void ParseOrb(core::ConfigNode node, feature::OrbExtractorOptions* o) {
   node.GetInRange("min_fast_threshold", &o->min_fast_threshold, 1, 255);
   node.GetInRange("features_per_cell", &o->features_per_cell, 0.5, 1000.0);
   node.GetInRange("mask_margin_px", &o->mask_margin_px, 0, 200);
+  node.GetInRange("subpixel_radius", &o->subpixel_radius, 0, 8);
   std::vector<std::vector<double>> bands;
   node.Get("masked_rows", &bands);
   for (const auto& band : bands) {

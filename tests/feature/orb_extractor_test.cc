@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <opencv2/core.hpp>
 #include <stdexcept>
@@ -247,6 +249,7 @@ TEST(OrbExtractorOptions, CheckNamesTheBadOption) {
   EXPECT_TRUE(fails([](auto& o) { o.features_per_cell = 0.5; }, "features_per_cell"));
   EXPECT_TRUE(fails([](auto& o) { o.masked_row_bands = {{0.5, 0.4}}; }, "masked_row_bands"));
   EXPECT_TRUE(fails([](auto& o) { o.mask_margin_px = -1; }, "mask_margin_px"));
+  EXPECT_TRUE(fails([](auto& o) { o.subpixel_radius = 9; }, "subpixel_radius"));
 }
 
 TEST(OrbExtractor, FillsQuotaFromWeakCornersWhereTextureIsFaint) {
@@ -264,6 +267,70 @@ TEST(OrbExtractor, FillsQuotaFromWeakCornersWhereTextureIsFaint) {
   EXPECT_GE(set.size(), 1900);
   EXPECT_GT(below, 0.4 * set.size());
   EXPECT_GT(weak, 0);
+}
+
+// Bright rectangles whose corners sit at known sub-pixel places, box-filtered exactly (each
+// pixel holds the rectangle's share of its area), on the equator band where the ERP image is
+// barely stretched. Returns the image and the corners (level-0 pixels, centres at integers).
+cv::Mat RectanglesAtSubpixelCorners(std::vector<Eigen::Vector2d>* corners) {
+  cv::Mat image(kH, kW, CV_8UC1, cv::Scalar(40));
+  auto overlap = [](double a0, double a1, double b0, double b1) {
+    return std::max(0.0, std::min(a1, b1) - std::max(a0, b0));
+  };
+  for (int i = 0; i < 24; ++i) {
+    // Fractional parts spread over [0, 1) so no phase is favoured.
+    const double x0 = 30.0 + 52.0 * i + std::fmod(0.37 * i, 1.0);
+    const double y0 = 280.0 + 7.0 * (i % 3) + std::fmod(0.61 * i + 0.2, 1.0);
+    const double x1 = x0 + 23.3 + std::fmod(0.29 * i, 1.0), y1 = y0 + 17.7;
+    for (int v = static_cast<int>(y0) - 1; v <= static_cast<int>(y1) + 1; ++v) {
+      for (int u = static_cast<int>(x0) - 1; u <= static_cast<int>(x1) + 1; ++u) {
+        const double a = overlap(u - 0.5, u + 0.5, x0, x1) * overlap(v - 0.5, v + 0.5, y0, y1);
+        image.at<uchar>(v, u) = cv::saturate_cast<uchar>(40.0 + 180.0 * a);
+      }
+    }
+    // The box [x0, x1] x [y0, y1] is in the continuous coordinates in which pixel u spans
+    // [u - 1/2, u + 1/2] (centres at integers, sequence-format.md): its corners are the truth.
+    for (const Eigen::Vector2d& c : {Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y0),
+                                     Eigen::Vector2d(x0, y1), Eigen::Vector2d(x1, y1)}) {
+      corners->push_back(c);
+    }
+  }
+  return image;
+}
+
+// Median distance from level-0 keypoints to the
+// nearest true corner (keypoints within 2 pixels of one), and how many there were.
+std::pair<double, int> MedianCornerError(const FeatureSet& set,
+                                         const std::vector<Eigen::Vector2d>& corners) {
+  std::vector<double> errors;
+  for (const Keypoint& kp : set.keypoints) {
+    if (kp.level != 0) continue;
+    double best = 1e9;
+    for (const Eigen::Vector2d& c : corners) best = std::min(best, (kp.uv - c).norm());
+    if (best <= 2.0) errors.push_back(best);
+  }
+  if (errors.empty()) return {1e9, 0};
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  return {errors[errors.size() / 2], static_cast<int>(errors.size())};
+}
+
+TEST(OrbExtractor, SubpixelRefinementPutsKeypointsOnTheCorners) {
+  std::vector<Eigen::Vector2d> corners;
+  const cv::Mat image = RectanglesAtSubpixelCorners(&corners);
+  OrbExtractorOptions options;
+  options.num_levels = 1;
+  const FeatureSet integer = OrbExtractor(Camera(), options).Extract(image);
+  options.subpixel_radius = 3;
+  const FeatureSet refined = OrbExtractor(Camera(), options).Extract(image);
+  const auto [integer_error, integer_count] = MedianCornerError(integer, corners);
+  const auto [refined_error, refined_count] = MedianCornerError(refined, corners);
+  std::cout << "median corner error: FAST pixel " << integer_error << " px (" << integer_count
+            << "), refined " << refined_error << " px (" << refined_count << ")\n";
+  ASSERT_GE(refined_count, 60);  // most of the 96 corners are found
+  // Measured: 1.47 px (FAST keeps a pixel inside the corner, about one diagonal step from the
+  // apex) and 0.21 px (the Foerstner point of a box-filtered corner sits slightly inside too).
+  EXPECT_GE(integer_error, 1.0);
+  EXPECT_LE(refined_error, 0.3);
 }
 
 }  // namespace

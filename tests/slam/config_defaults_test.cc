@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "feature/orb_extractor.h"
 #include "slam/config.h"
 
 namespace panoair::slam {
@@ -49,6 +50,25 @@ TEST(ConfigDefaultsTest, TheViFileShowsTheInertialDefaults) {
   EXPECT_EQ(read.ba.fix_edge_state, defaults.ba.fix_edge_state);
   EXPECT_EQ(read.ba.max_iterations, defaults.ba.max_iterations);
   EXPECT_EQ(read.pose.rounds, defaults.pose.rounds);
+}
+
+// Both files show the extractor's defaults (they say so too).
+TEST(ConfigDefaultsTest, BothFilesShowTheOrbDefaults) {
+  const feature::OrbExtractorOptions defaults;
+  for (const char* name : {"config/erp_mono.yaml", "config/erp_vi.yaml"}) {
+    SCOPED_TRACE(name);
+    const feature::OrbExtractorOptions read =
+        LoadSystemOptions(std::filesystem::path(PANOAIR_SOURCE_DIR) / name).orb;
+    EXPECT_EQ(read.num_features, defaults.num_features);
+    EXPECT_EQ(read.num_levels, defaults.num_levels);
+    EXPECT_EQ(read.scale_factor, defaults.scale_factor);
+    EXPECT_EQ(read.fast_threshold, defaults.fast_threshold);
+    EXPECT_EQ(read.min_fast_threshold, defaults.min_fast_threshold);
+    EXPECT_EQ(read.features_per_cell, defaults.features_per_cell);
+    EXPECT_EQ(read.mask_margin_px, defaults.mask_margin_px);
+    EXPECT_EQ(read.subpixel_radius, defaults.subpixel_radius);
+    EXPECT_TRUE(read.masked_row_bands.empty());
+  }
 }
 
 }  // namespace
