@@ -67,6 +67,13 @@ void RunTruthBa(const TruthBaArgs& args) {
   std::filesystem::create_directories(args.output);
   io::SequenceReader reader(args.sequence);
   slam::SystemOptions options = slam::LoadSystemOptions(args.config);
+  if (options.inertial.enabled) {
+    throw core::InputError(args.config, 0,
+                           "truthba needs a monocular configuration (inertial.enabled: false)");
+  }
+  if (!reader.has_ground_truth()) {
+    throw core::InputError(args.sequence, 0, "truthba needs the sequence's ground truth");
+  }
   options.sequential = true;
   slam::System system(reader.camera(), options);
   for (io::SequenceEvent event; reader.Next(&event);) {

@@ -37,8 +37,9 @@ struct OrbExtractorOptions {
   /// Foerstner's point where the patch's gradients are orthogonal to the lines joining it,
   /// over a (2 r + 1)^2 window of radius r = subpixel_radius level pixels). FAST keeps the
   /// pixel of the highest score, about 1.4 level pixels inside the corner, and a level pixel is
-  /// eta^level level-0 pixels wide: the same corner seen on two levels moves by up to 5 pixels,
-  /// which bent the seq02 maps (docs/BENCHMARKS.md, session 12). 0: integer FAST positions.
+  /// eta^level level-0 pixels wide: the same corner seen on two levels moves by up to 5 pixels.
+  /// On the seq02 flights r = 3 takes out the map's bend, but it adds noise and made the night
+  /// flight worse (docs/BENCHMARKS.md, session 12), so 0, integer FAST positions, is the default.
   int subpixel_radius = 0;
 
   /// Throws std::invalid_argument naming the first option out of range.
