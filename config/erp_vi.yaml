@@ -113,7 +113,8 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     refine_visual_ba_hold_scale_sigma: 1.0e-4  # ...holding the metric scale (relative; 0: free)
     refine_min_sigma_ratio: 0.9     # applied only if its scale sigma beats the one in force
     full_ba_window: 200             # keyframes in the VI BA after each (re)initialisation
-    full_ba_iterations: 15
+    full_ba_iterations: 50          # ...and its iterations: 15 left seq07 1.5 % too small, the
+                                    # refinements' scale (docs/BENCHMARKS.md, session 13)
     full_ba_gravity: true           # that BA re-estimates the gravity direction with the map
     final_ba_iterations: 0          # VI BA over every keyframe when the run ends (0: none). Offline
                                     # use: 120 s seq02 flight, sequential, 50 iterations: SE3 ATE

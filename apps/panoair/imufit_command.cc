@@ -2,7 +2,10 @@
 // gravity and biases (slam::FitInertialTrajectory) on a run's keyframes, or on the ground truth
 // at the same times. On the ground truth it reads scale ~1 and the true biases; on a metric
 // estimate, a scale away from 1 means the IMU disagrees with the estimate's size, and a scale
-// ~1 with other biases means an IMU-consistent but differently shaped estimate.
+// ~1 with other biases means an IMU-consistent but differently shaped estimate. With the true
+// rotations under the estimate's positions (--true-rotations), the fit tells whether the
+// estimate's rotations are what makes the IMU accept a wrong size (docs/BENCHMARKS.md,
+// session 13).
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -16,6 +19,7 @@
 #include "apps/panoair/commands.h"
 #include "apps/panoair/ground_truth_at.h"
 #include "core/error.h"
+#include "eval/alignment.h"
 #include "eval/trajectory_input.h"
 #include "io/ground_truth.h"
 #include "io/imu_csv.h"
@@ -30,6 +34,7 @@ struct ImuFitArgs {
   std::filesystem::path poses;
   bool ground_truth = false;
   bool camera_centred = false;
+  bool true_rotations = false;
   double from_s = 0.0;
   double to_s = 1e9;
   double position_sigma_m = 0.01;
@@ -47,10 +52,34 @@ void RunImuFit(const ImuFitArgs& args) {
   if (poses.size() < 3) {
     throw core::InputError(args.poses, 0, "fewer than 3 poses in the window");
   }
-  if (args.ground_truth) {
+  if (args.ground_truth && args.true_rotations) {
+    throw core::InputError(args.poses, 0, "--ground-truth and --true-rotations exclude each other");
+  }
+  if (args.ground_truth || args.true_rotations) {
     const std::vector<io::GroundTruthState> gt =
         io::ReadEurocGroundTruth(args.sequence / "state_groundtruth_estimate0/data.csv");
-    for (io::StampedPose& p : poses) p.T_w_b = GroundTruthAt(gt, p.t_ns, args.sequence).T_w_b;
+    std::vector<core::SE3> T_gt_b;
+    for (const io::StampedPose& p : poses) {
+      T_gt_b.push_back(GroundTruthAt(gt, p.t_ns, args.sequence).T_w_b);
+    }
+    if (args.ground_truth) {
+      for (std::size_t i = 0; i < poses.size(); ++i) poses[i].T_w_b = T_gt_b[i];
+    } else {
+      // The true rotations in the poses' world frame: R_est = R_S^T R_gt, with R_S the
+      // rotation of the Sim3 that fits the poses' positions to the true ones.
+      std::vector<Eigen::Vector3d> est_positions, gt_positions;
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        est_positions.push_back(poses[i].T_w_b.translation());
+        gt_positions.push_back(T_gt_b[i].translation());
+      }
+      const Eigen::Matrix3d R_S =
+          eval::EstimateAlignment(est_positions, gt_positions, eval::AlignmentMode::kSim3)
+              .rotation();
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        poses[i].T_w_b = core::SE3(core::SO3::FromMatrix(R_S.transpose() * T_gt_b[i].rotation()),
+                                   poses[i].T_w_b.translation());
+      }
+    }
   }
   std::vector<imu::ImuSample> samples;
   io::ImuCsvReader reader(args.sequence / "imu0/data.csv");
@@ -67,8 +96,11 @@ void RunImuFit(const ImuFitArgs& args) {
   const optimize::InertialInitResult r =
       slam::FitInertialTrajectory(poses, samples, imu.noise, options);
   const double span_s = 1e-9 * static_cast<double>(poses.back().t_ns - poses.front().t_ns);
-  std::cout << (args.ground_truth ? "ground truth" : "poses") << ", " << poses.size()
-            << " poses over " << span_s << " s: " << optimize::ToString(r.status) << "\n"
+  std::cout << (args.ground_truth     ? "ground truth"
+                : args.true_rotations ? "poses with the true rotations"
+                                      : "poses")
+            << ", " << poses.size() << " poses over " << span_s
+            << " s: " << optimize::ToString(r.status) << "\n"
             << "  scale " << r.scale << " (sigma " << 100 * r.scale_sigma << " %), normalised cost "
             << r.normalized_cost << ", " << r.iterations << " iterations in " << r.solve_time_s
             << " s\n"
@@ -110,6 +142,9 @@ void AddImuFitCommand(CLI::App& root) {
       ->check(CLI::ExistingFile);
   sub->add_flag("--ground-truth", args->ground_truth,
                 "fit the ground truth at the poses' times instead of the poses");
+  sub->add_flag("--true-rotations", args->true_rotations,
+                "keep the poses' positions but take the ground truth's rotations: do the "
+                "estimate's rotations make the IMU accept its size?");
   sub->add_flag("--camera-centred", args->camera_centred,
                 "the poses are of the camera centre (a monocular run's): use cam0's lever arm");
   sub->add_option("--from", args->from_s, "window start, seconds after the first pose")
