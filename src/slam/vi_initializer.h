@@ -59,9 +59,9 @@ struct ViInitializerOptions {
   /// Its iterations. The refinement's inertial-only estimate rests on the visual rotations,
   /// which can make the IMU accept a wrong size; enough iterations let the VI BA reach the
   /// joint optimum. 15 left seq07 where the refinements put it, 1.5 % too small (SE3 ATE
-  /// 0.81-1.17 m in 5 threaded runs); 50 gave 0.11-0.15 m at the same frame rate, and better
-  /// sequential runs on the 60 s loop, seq05 and seq12, worse on the bent seq02 flights
-  /// (docs/BENCHMARKS.md, session 13).
+  /// 0.81-1.17 m in 5 threaded runs); 50 gave 0.11-0.31 m at a few percent fewer frames/s,
+  /// better sequential runs on the 60 s loop, seq05 and seq12, and worse ones on the bent
+  /// seq02 flights (docs/BENCHMARKS.md, session 13).
   int full_ba_iterations = 50;
   /// Iterations of a VI BA over every keyframe of the map once the run ends (System::Finish;
   /// 0: none).
