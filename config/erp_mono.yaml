@@ -13,6 +13,8 @@ orb:
   features_per_cell: 5.0    # equal-solid-angle cells hold about this many keypoints
   mask_margin_px: 0         # keep this far from masked pixels
   subpixel_radius: 0        # > 0: FAST corners refined to sub-pixel on a (2r+1)^2 window
+  corner_apex_shift: 0.0    # > 0: FAST corners moved this far (level px) towards their apex; 1.3
+                            # sharpens the day maps, blurs the night one (docs/BENCHMARKS.md)
   masked_rows: []           # [[begin, end], ...] fractions of the height, e.g. [[0.9, 1.0]]
 
 initializer:                # two views on the sphere, essential matrix on bearings

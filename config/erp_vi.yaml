@@ -1,19 +1,22 @@
-# panoair visual-inertial panoramic SLAM (issue 5): the monocular settings of erp_mono.yaml plus
-# the IMU (section `inertial`). Every key is optional: an absent key keeps the default shown
-# here. Unknown keys and out-of-range values are errors naming file and line. Pixels are
-# level-0 ERP pixels (1280 x 640: 3.56 px per degree); chi2 values are for the 2-dof
-# reprojection residual weighted by the keypoint's sigma (paper Eq. 3). The IMU noise comes
-# from the sequence's imu0/sensor.yaml, the line delay from cam0/sensor.yaml.
+# panoair visual-inertial panoramic SLAM (issue 5): the monocular settings of erp_mono.yaml, with
+# a 6-level pyramid, plus the IMU (section `inertial`). Every key is optional: an absent key
+# keeps the default shown here. Unknown keys and out-of-range values are errors naming file and
+# line. Pixels are level-0 ERP pixels (1280 x 640: 3.56 px per degree); chi2 values are for the
+# 2-dof reprojection residual weighted by the keypoint's sigma (paper Eq. 3). The IMU noise
+# comes from the sequence's imu0/sensor.yaml, the line delay from cam0/sensor.yaml.
 
 orb:
   num_features: 2000        # keypoints per frame over all levels, spread over the sphere
-  num_levels: 8             # scale pyramid levels
+  num_levels: 6             # scale pyramid levels; 6 in this mode (monocular: 8): without the
+                            # two coarsest, VI was as accurate or better and faster (BENCHMARKS.md)
   scale_factor: 1.2         # eta of Eq. 3, between consecutive levels
   fast_threshold: 20        # FAST threshold; cells short of corners relax to...
   min_fast_threshold: 7     # ...this one
   features_per_cell: 5.0    # equal-solid-angle cells hold about this many keypoints
   mask_margin_px: 0         # keep this far from masked pixels
   subpixel_radius: 0        # > 0: FAST corners refined to sub-pixel on a (2r+1)^2 window
+  corner_apex_shift: 0.0    # > 0: FAST corners moved this far (level px) towards their apex; 1.3
+                            # sharpens the day maps, blurs the night one (docs/BENCHMARKS.md)
   masked_rows: []           # [[begin, end], ...] fractions of the height, e.g. [[0.9, 1.0]]
 
 initializer:                # two views on the sphere, essential matrix on bearings

@@ -65,20 +65,10 @@ void RunImuFit(const ImuFitArgs& args) {
     if (args.ground_truth) {
       for (std::size_t i = 0; i < poses.size(); ++i) poses[i].T_w_b = T_gt_b[i];
     } else {
-      // The true rotations in the poses' world frame: R_est = R_S^T R_gt, with R_S the
-      // rotation of the Sim3 that fits the poses' positions to the true ones.
-      std::vector<Eigen::Vector3d> est_positions, gt_positions;
-      for (std::size_t i = 0; i < poses.size(); ++i) {
-        est_positions.push_back(poses[i].T_w_b.translation());
-        gt_positions.push_back(T_gt_b[i].translation());
-      }
-      const Eigen::Matrix3d R_S =
-          eval::EstimateAlignment(est_positions, gt_positions, eval::AlignmentMode::kSim3)
-              .rotation();
-      for (std::size_t i = 0; i < poses.size(); ++i) {
-        poses[i].T_w_b = core::SE3(core::SO3::FromMatrix(R_S.transpose() * T_gt_b[i].rotation()),
-                                   poses[i].T_w_b.translation());
-      }
+      std::vector<core::SE3> T_est_b;
+      for (const io::StampedPose& p : poses) T_est_b.push_back(p.T_w_b);
+      const std::vector<core::SE3> T_true_rotations = eval::WithTrueRotations(T_est_b, T_gt_b);
+      for (std::size_t i = 0; i < poses.size(); ++i) poses[i].T_w_b = T_true_rotations[i];
     }
   }
   std::vector<imu::ImuSample> samples;

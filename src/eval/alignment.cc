@@ -1,6 +1,7 @@
 #include "eval/alignment.h"
 
 #include <stdexcept>
+#include <string>
 
 #include "core/umeyama.h"
 
@@ -44,6 +45,29 @@ core::Sim3 EstimateAlignment(const std::vector<Eigen::Vector3d>& est_positions,
 
 core::SE3 ApplyAlignment(const core::Sim3& S_gt_est, const core::SE3& T_est_b) {
   return core::SE3(S_gt_est.so3() * T_est_b.so3(), S_gt_est * T_est_b.translation());
+}
+
+std::vector<core::SE3> WithTrueRotations(const std::vector<core::SE3>& T_est_b,
+                                         const std::vector<core::SE3>& T_gt_b) {
+  if (T_est_b.size() != T_gt_b.size() || T_est_b.size() < 3) {
+    throw std::invalid_argument("WithTrueRotations: need >= 3 associated pose pairs, got " +
+                                std::to_string(T_est_b.size()) + " and " +
+                                std::to_string(T_gt_b.size()));
+  }
+  std::vector<Eigen::Vector3d> est_positions, gt_positions;
+  for (std::size_t i = 0; i < T_est_b.size(); ++i) {
+    est_positions.push_back(T_est_b[i].translation());
+    gt_positions.push_back(T_gt_b[i].translation());
+  }
+  const Eigen::Matrix3d R_S =
+      EstimateAlignment(est_positions, gt_positions, AlignmentMode::kSim3).rotation();
+  std::vector<core::SE3> out;
+  out.reserve(T_est_b.size());
+  for (std::size_t i = 0; i < T_est_b.size(); ++i) {
+    out.emplace_back(core::SO3::FromMatrix(R_S.transpose() * T_gt_b[i].rotation()),
+                     T_est_b[i].translation());
+  }
+  return out;
 }
 
 }  // namespace panoair::eval

@@ -29,4 +29,14 @@ core::Sim3 EstimateAlignment(const std::vector<Eigen::Vector3d>& est_positions,
 /// by the rigid part): R = R_S R_w_b, p = s R_S p_w + t_S. The body rotation is not scaled.
 core::SE3 ApplyAlignment(const core::Sim3& S_gt_est, const core::SE3& T_est_b);
 
+/// The estimate's positions under the ground truth's rotations, carried into the estimate's
+/// world frame: R_w_b = R_S^T R_gt, with R_S the rotation of the Sim3 that fits the estimate's
+/// positions to the true ones (EstimateAlignment, kSim3). An estimate whose rotations are the
+/// only thing wrong comes back with its rotations exact; a Sim3 image of the truth comes back
+/// unchanged. Poses pairwise associated; throws std::invalid_argument on a size mismatch or
+/// fewer than 3 poses (panoair imufit --true-rotations: do the estimate's rotations make the
+/// IMU accept its size?).
+std::vector<core::SE3> WithTrueRotations(const std::vector<core::SE3>& T_est_b,
+                                         const std::vector<core::SE3>& T_gt_b);
+
 }  // namespace panoair::eval

@@ -91,6 +91,43 @@ std::vector<Eigen::Vector2d> SubpixelOffsets(const ErpLevel& level,
   return offsets;
 }
 
+// FAST apex offsets (OrbExtractorOptions::corner_apex_shift), in level pixels. FAST-9 passes a
+// pixel whose ring of 16 (radius 3) holds 9 or more contiguous pixels all brighter or all
+// darker than it; non-maximum suppression then keeps the pixel of the highest score, which for
+// a corner lies about one diagonal step inside it. Seen from there, the ring pixels that differ
+// from the centre lie towards the apex: the first moment m = sum_k (I_p - I_k) u_k of the
+// differences over the ring's unit directions u_k points to the apex of a bright-centred corner
+// and away from that of a dark-centred one, whose differences sum S = sum_k (I_p - I_k) has the
+// other sign, so sign(S) m points to the apex either way. The keypoint moves `shift` level
+// pixels along it. A ring whose differences have no clear direction (|m| under a fifth of
+// sum_k |I_p - I_k|: a blob, a dot) keeps its FAST pixel, as does a move off the level's rows.
+std::vector<Eigen::Vector2d> ApexOffsets(const ErpLevel& level,
+                                         const std::vector<cv::KeyPoint>& keypoints, double shift) {
+  static constexpr int kRing[16][2] = {{0, 3},  {1, 3},  {2, 2},  {3, 1},   {3, 0},   {3, -1},
+                                       {2, -2}, {1, -3}, {0, -3}, {-1, -3}, {-2, -2}, {-3, -1},
+                                       {-3, 0}, {-3, 1}, {-2, 2}, {-1, 3}};
+  constexpr double kMinDirectedness = 0.2;
+  std::vector<Eigen::Vector2d> offsets(keypoints.size(), Eigen::Vector2d::Zero());
+  if (shift <= 0.0) return offsets;
+  for (std::size_t k = 0; k < keypoints.size(); ++k) {
+    const int x = static_cast<int>(keypoints[k].pt.x), y = static_cast<int>(keypoints[k].pt.y);
+    const double centre = level.padded.at<uchar>(y, x);
+    Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+    double sum = 0.0, sum_abs = 0.0;
+    for (const auto& d : kRing) {
+      const double diff = centre - level.padded.at<uchar>(y + d[1], x + d[0]);
+      moment += diff * Eigen::Vector2d(d[0], d[1]).normalized();
+      sum += diff;
+      sum_abs += std::abs(diff);
+    }
+    if (sum_abs <= 0.0 || moment.norm() < kMinDirectedness * sum_abs) continue;
+    const Eigen::Vector2d offset = (sum >= 0.0 ? 1.0 : -1.0) * shift * moment.normalized();
+    const double v = y - level.pad + offset.y();
+    if (v >= 0.0 && v <= level.height - 1) offsets[k] = offset;
+  }
+  return offsets;
+}
+
 }  // namespace
 
 void OrbExtractorOptions::Check() const {
@@ -104,6 +141,10 @@ void OrbExtractorOptions::Check() const {
   Require(spacing_factor >= 0.0 && spacing_factor <= 2.0, "spacing_factor must be in [0, 2]");
   Require(mask_margin_px >= 0 && mask_margin_px <= 64, "mask_margin_px must be in [0, 64]");
   Require(subpixel_radius >= 0 && subpixel_radius <= 8, "subpixel_radius must be in [0, 8]");
+  Require(corner_apex_shift >= 0.0 && corner_apex_shift <= 3.0,
+          "corner_apex_shift must be in [0, 3]");
+  Require(subpixel_radius == 0 || corner_apex_shift == 0.0,
+          "subpixel_radius and corner_apex_shift exclude each other");
   for (const RowBand& band : masked_row_bands) {
     Require(band.v_begin >= 0.0 && band.v_begin < band.v_end && band.v_end <= 1.0,
             "masked_row_bands needs 0 <= v_begin < v_end <= 1 (fractions of the height)");
@@ -325,7 +366,9 @@ FeatureSet OrbExtractor::Extract(const cv::Mat& image) const {
       throw std::logic_error("OrbExtractor: descriptor rows do not match keypoints");
     }
     const std::vector<Eigen::Vector2d> offsets =
-        SubpixelOffsets(level, cv_keypoints, options_.subpixel_radius);
+        options_.corner_apex_shift > 0.0
+            ? ApexOffsets(level, cv_keypoints, options_.corner_apex_shift)
+            : SubpixelOffsets(level, cv_keypoints, options_.subpixel_radius);
     for (std::size_t k = 0; k < cv_keypoints.size(); ++k) {
       const cv::KeyPoint& kp = cv_keypoints[k];
       const LevelCorner& corner = corners[chosen[kp.class_id]];

@@ -41,6 +41,10 @@ struct OrbExtractorOptions {
   /// On the seq02 flights r = 3 takes out the map's bend, but it adds noise and made the night
   /// flight worse (docs/BENCHMARKS.md, session 12), so 0, integer FAST positions, is the default.
   int subpixel_radius = 0;
+  /// > 0: each FAST corner moves this many level pixels towards its apex, the direction the
+  /// ring's intensity differences point to (the ring FAST tested), to undo FAST's offset of
+  /// about one diagonal step inside the corner on every level alike. Excludes subpixel_radius.
+  double corner_apex_shift = 0.0;
 
   /// Throws std::invalid_argument naming the first option out of range.
   void Check() const;

@@ -29,6 +29,10 @@ void ParseOrb(core::ConfigNode node, feature::OrbExtractorOptions* o) {
   node.GetInRange("features_per_cell", &o->features_per_cell, 0.5, 1000.0);
   node.GetInRange("mask_margin_px", &o->mask_margin_px, 0, 200);
   node.GetInRange("subpixel_radius", &o->subpixel_radius, 0, 8);
+  node.GetInRange("corner_apex_shift", &o->corner_apex_shift, 0.0, 3.0);
+  if (o->subpixel_radius > 0 && o->corner_apex_shift > 0.0) {
+    node.Fail("corner_apex_shift", "excludes subpixel_radius > 0: set one of the two");
+  }
   std::vector<std::vector<double>> bands;
   node.Get("masked_rows", &bands);
   for (const auto& band : bands) {
@@ -100,6 +104,9 @@ void ParseMapping(core::ConfigNode node, LocalMappingOptions* o) {
 
 SystemOptions ParseSystemOptions(core::ConfigNode& root) {
   SystemOptions options;
+  // The inertial section first: the mode sets the pyramid's default depth.
+  ParseInertialOptions(root.Child("inertial"), &options.inertial);
+  if (options.inertial.enabled) options.orb.num_levels = kInertialOrbNumLevels;
   ParseOrb(root.Child("orb"), &options.orb);
   options.map.scale_factor = options.orb.scale_factor;
   options.map.num_levels = options.orb.num_levels;
@@ -118,7 +125,6 @@ SystemOptions ParseSystemOptions(core::ConfigNode& root) {
   options.mapping.scale_factor = options.orb.scale_factor;
   options.mapping.num_levels = options.orb.num_levels;
   root.GetInRange("covisibility_threshold", &options.map.covisibility_threshold, 1, 10000);
-  ParseInertialOptions(root.Child("inertial"), &options.inertial);
   options.inertial.ba.residual = options.mapping.ba.residual;
   options.inertial.pose.residual = options.tracking.pose.residual;
   root.Finish();

@@ -250,6 +250,13 @@ TEST(OrbExtractorOptions, CheckNamesTheBadOption) {
   EXPECT_TRUE(fails([](auto& o) { o.masked_row_bands = {{0.5, 0.4}}; }, "masked_row_bands"));
   EXPECT_TRUE(fails([](auto& o) { o.mask_margin_px = -1; }, "mask_margin_px"));
   EXPECT_TRUE(fails([](auto& o) { o.subpixel_radius = 9; }, "subpixel_radius"));
+  EXPECT_TRUE(fails([](auto& o) { o.corner_apex_shift = 3.5; }, "corner_apex_shift"));
+  EXPECT_TRUE(fails(
+      [](auto& o) {
+        o.subpixel_radius = 2;
+        o.corner_apex_shift = 1.0;
+      },
+      "exclude each other"));
 }
 
 TEST(OrbExtractor, FillsQuotaFromWeakCornersWhereTextureIsFaint) {
@@ -331,6 +338,26 @@ TEST(OrbExtractor, SubpixelRefinementPutsKeypointsOnTheCorners) {
   // apex) and 0.21 px (the Foerstner point of a box-filtered corner sits slightly inside too).
   EXPECT_GE(integer_error, 1.0);
   EXPECT_LE(refined_error, 0.3);
+}
+
+TEST(OrbExtractor, ApexShiftMovesKeypointsTowardsTheCorners) {
+  std::vector<Eigen::Vector2d> corners;
+  const cv::Mat image = RectanglesAtSubpixelCorners(&corners);
+  OrbExtractorOptions options;
+  options.num_levels = 1;
+  const FeatureSet integer = OrbExtractor(Camera(), options).Extract(image);
+  options.corner_apex_shift = 1.3;
+  const FeatureSet shifted = OrbExtractor(Camera(), options).Extract(image);
+  const auto [integer_error, integer_count] = MedianCornerError(integer, corners);
+  const auto [shifted_error, shifted_count] = MedianCornerError(shifted, corners);
+  std::cout << "median corner error: FAST pixel " << integer_error << " px (" << integer_count
+            << "), shifted 1.3 px towards the apex " << shifted_error << " px (" << shifted_count
+            << ")\n";
+  ASSERT_GE(shifted_count, 60);
+  // Measured: 1.47 px -> 0.49 px (shifts of 0.6-1.4 px: 0.91, 0.77, 0.61, 0.50, 0.48 px); what
+  // is left is mostly the integer pixel's quantisation. A shift the wrong way would give ~2.8.
+  EXPECT_GE(integer_error, 1.0);
+  EXPECT_LE(shifted_error, 0.6);
 }
 
 }  // namespace

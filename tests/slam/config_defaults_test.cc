@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <string>
 
+#include "common/temp_path.h"
 #include "feature/orb_extractor.h"
 #include "slam/config.h"
 
@@ -60,15 +63,37 @@ TEST(ConfigDefaultsTest, BothFilesShowTheOrbDefaults) {
     const feature::OrbExtractorOptions read =
         LoadSystemOptions(std::filesystem::path(PANOAIR_SOURCE_DIR) / name).orb;
     EXPECT_EQ(read.num_features, defaults.num_features);
-    EXPECT_EQ(read.num_levels, defaults.num_levels);
+    // The VI mode's pyramid default differs (kInertialOrbNumLevels), and its file shows it.
+    EXPECT_EQ(read.num_levels, std::string(name) == "config/erp_vi.yaml" ? kInertialOrbNumLevels
+                                                                         : defaults.num_levels);
     EXPECT_EQ(read.scale_factor, defaults.scale_factor);
     EXPECT_EQ(read.fast_threshold, defaults.fast_threshold);
     EXPECT_EQ(read.min_fast_threshold, defaults.min_fast_threshold);
     EXPECT_EQ(read.features_per_cell, defaults.features_per_cell);
     EXPECT_EQ(read.mask_margin_px, defaults.mask_margin_px);
     EXPECT_EQ(read.subpixel_radius, defaults.subpixel_radius);
+    EXPECT_EQ(read.corner_apex_shift, defaults.corner_apex_shift);
     EXPECT_TRUE(read.masked_row_bands.empty());
   }
+}
+
+// An absent orb.num_levels is 8 monocular and kInertialOrbNumLevels visual-inertial; a set one
+// is kept in either mode.
+TEST(ConfigDefaultsTest, ThePyramidDepthDefaultsByMode) {
+  const std::filesystem::path file = tests::UniqueTempPath("pyramid_depth") += ".yaml";
+  auto levels = [&file](const std::string& text) {
+    std::ofstream(file) << text;
+    return LoadSystemOptions(file).orb.num_levels;
+  };
+  EXPECT_EQ(levels("covisibility_threshold: 15\n"), feature::OrbExtractorOptions{}.num_levels);
+  EXPECT_EQ(levels("inertial:\n  enabled: true\n"), kInertialOrbNumLevels);
+  EXPECT_EQ(levels("inertial:\n  enabled: false\n"), 8);
+  EXPECT_EQ(levels("orb:\n  num_levels: 8\ninertial:\n  enabled: true\n"), 8);
+  EXPECT_EQ(levels("inertial:\n  enabled: true\norb:\n  num_levels: 5\n"), 5);
+  const SystemOptions vi = LoadSystemOptions(file);
+  EXPECT_EQ(vi.map.num_levels, 5);
+  EXPECT_EQ(vi.mapping.num_levels, 5);
+  std::filesystem::remove(file);
 }
 
 }  // namespace
