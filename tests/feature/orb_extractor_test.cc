@@ -321,16 +321,22 @@ std::pair<double, int> MedianCornerError(const FeatureSet& set,
   return {errors[errors.size() / 2], static_cast<int>(errors.size())};
 }
 
-TEST(OrbExtractor, SubpixelRefinementPutsKeypointsOnTheCorners) {
+// Median corner error of the rectangles' level-0 keypoints with one level and `mutate` applied
+// to the default options, and how many keypoints it covers.
+template <typename Mutate>
+std::pair<double, int> CornerErrorWith(Mutate mutate) {
   std::vector<Eigen::Vector2d> corners;
   const cv::Mat image = RectanglesAtSubpixelCorners(&corners);
   OrbExtractorOptions options;
   options.num_levels = 1;
-  const FeatureSet integer = OrbExtractor(Camera(), options).Extract(image);
-  options.subpixel_radius = 3;
-  const FeatureSet refined = OrbExtractor(Camera(), options).Extract(image);
-  const auto [integer_error, integer_count] = MedianCornerError(integer, corners);
-  const auto [refined_error, refined_count] = MedianCornerError(refined, corners);
+  mutate(options);
+  return MedianCornerError(OrbExtractor(Camera(), options).Extract(image), corners);
+}
+
+TEST(OrbExtractor, SubpixelRefinementPutsKeypointsOnTheCorners) {
+  const auto [integer_error, integer_count] = CornerErrorWith([](auto&) {});
+  const auto [refined_error, refined_count] =
+      CornerErrorWith([](auto& o) { o.subpixel_radius = 3; });
   std::cout << "median corner error: FAST pixel " << integer_error << " px (" << integer_count
             << "), refined " << refined_error << " px (" << refined_count << ")\n";
   ASSERT_GE(refined_count, 60);  // most of the 96 corners are found
@@ -341,15 +347,9 @@ TEST(OrbExtractor, SubpixelRefinementPutsKeypointsOnTheCorners) {
 }
 
 TEST(OrbExtractor, ApexShiftMovesKeypointsTowardsTheCorners) {
-  std::vector<Eigen::Vector2d> corners;
-  const cv::Mat image = RectanglesAtSubpixelCorners(&corners);
-  OrbExtractorOptions options;
-  options.num_levels = 1;
-  const FeatureSet integer = OrbExtractor(Camera(), options).Extract(image);
-  options.corner_apex_shift = 1.3;
-  const FeatureSet shifted = OrbExtractor(Camera(), options).Extract(image);
-  const auto [integer_error, integer_count] = MedianCornerError(integer, corners);
-  const auto [shifted_error, shifted_count] = MedianCornerError(shifted, corners);
+  const auto [integer_error, integer_count] = CornerErrorWith([](auto&) {});
+  const auto [shifted_error, shifted_count] =
+      CornerErrorWith([](auto& o) { o.corner_apex_shift = 1.3; });
   std::cout << "median corner error: FAST pixel " << integer_error << " px (" << integer_count
             << "), shifted 1.3 px towards the apex " << shifted_error << " px (" << shifted_count
             << ")\n";
