@@ -25,8 +25,9 @@ namespace panoair::slam {
 /// The ORB pyramid's depth in the visual-inertial mode when the configuration leaves
 /// orb.num_levels out (the monocular mode keeps the extractor's 8). The two coarsest of 8
 /// levels carry most of the latitude error that bends the day maps (docs/BENCHMARKS.md, session
-/// 12); without them the VI runs of session 14 were as accurate or better on the seq02, seq12
-/// and loop flights and faster everywhere. Monocular runs were mixed, so they keep 8.
+/// 12); without them the session-14 VI runs were more accurate on the seq02, seq12 and loop
+/// flights and on threaded seq07, worse on sequential seq07 (0.062 -> 0.143 m) and faster
+/// everywhere. Monocular runs were mixed, so they keep 8.
 inline constexpr int kInertialOrbNumLevels = 6;
 
 /// Everything a run is configured by (config/erp_mono.yaml; slam/config.h parses it).
