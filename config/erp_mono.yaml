@@ -46,6 +46,8 @@ tracking:
   startup_frames: 30                # after the two-view start, a keyframe every...
   startup_keyframe_gap: 2           # ...2 frames for 30 frames (20 s loop ATE 0.096 -> 0.077 m)
   max_queued_keyframes: 3           # while mapping is busy, insert only if fewer wait
+  waits_for_mapping: false          # true: tracking waits while that many are pending (threaded):
+                                    # one map under load at --stride 3, no better ATE (session 15)
   pose:
     rounds: 4                       # optimise / classify outliers, ORB-SLAM style
     iterations_per_round: 10

@@ -48,6 +48,8 @@ tracking:
   startup_frames: 30                # after the two-view start, a keyframe every...
   startup_keyframe_gap: 2           # ...2 frames for 30 frames (20 s loop ATE 0.096 -> 0.077 m)
   max_queued_keyframes: 3           # while mapping is busy, insert only if fewer wait
+  waits_for_mapping: false          # true: tracking waits while that many are pending (threaded):
+                                    # one map under load at --stride 3, no better ATE (session 15)
   pose:
     rounds: 4                       # optimise / classify outliers, ORB-SLAM style
     iterations_per_round: 10
@@ -112,6 +114,9 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     # refinement every 10 s up to 75 s). The local VI BA cannot move the scale of a map held
     # by its fixed keyframes; each of these does (60 s loop SE3 ATE 0.67 m with [5, 15]).
     refine_after_s: [5.0, 15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0]
+    refine_after_init: false        # true: counted from the VI start (ORB-SLAM3's mTinit): threaded
+                                    # seq05 (VI at 27 s) 3 of 3 under 0.1 % (2 of 5 off), seq02
+                                    # x0.8 1 of 3 (4 of 5 off); docs/BENCHMARKS.md, session 15
     refine_visual_ba_iterations: 20  # visual-only global BA before each re-estimate...
     refine_visual_ba_hold_scale_sigma: 1.0e-4  # ...holding the metric scale (relative; 0: free)
     refine_min_sigma_ratio: 0.9     # applied only if its scale sigma beats the one in force

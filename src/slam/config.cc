@@ -68,6 +68,7 @@ void ParseTracking(core::ConfigNode node, TrackingOptions* o) {
   node.GetInRange("startup_frames", &o->startup_frames, 0, 100000);
   node.GetInRange("startup_keyframe_gap", &o->startup_keyframe_gap, 1, 100000);
   node.GetInRange("max_queued_keyframes", &o->max_queued_keyframes, 1, 100);
+  node.Get("waits_for_mapping", &o->waits_for_mapping);
   core::ConfigNode pose = node.Child("pose");
   pose.GetInRange("rounds", &o->pose.rounds, 1, 20);
   pose.GetInRange("iterations_per_round", &o->pose.iterations_per_round, 1, 100);

@@ -56,6 +56,12 @@ bool MappingStage::Idle() const {
   return done_ == submitted_;
 }
 
+void MappingStage::WaitForBacklogAtMost(std::size_t max_pending) {
+  std::unique_lock lock(mutex_);
+  if (options_.sequential || finished_) return;
+  done_cv_.wait(lock, [&] { return submitted_ - done_ <= max_pending; });
+}
+
 void MappingStage::Drain() {
   {
     std::unique_lock lock(mutex_);

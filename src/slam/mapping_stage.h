@@ -51,6 +51,9 @@ class MappingStage {
   bool Idle() const;
   /// Keyframes waiting, not counting the one being processed.
   std::size_t queued() const { return queue_.size(); }
+  /// Waits while more than `max_pending` keyframes are submitted and not done (the one being
+  /// processed, with its IMU update, counts). Returns at once inline.
+  void WaitForBacklogAtMost(std::size_t max_pending);
   /// Asks a running local BA to stop at its next iteration (ORB-SLAM InterruptBA).
   void InterruptBA() { abort_.store(true); }
   /// Waits until every submitted keyframe is processed; rethrows a mapping-thread exception.

@@ -332,6 +332,10 @@ TrackingResult System::ProcessImage(std::size_t image_index, core::TimestampNs t
   frame.ResetAssociations();
   stats_.extraction_ms.push_back(MsSince(t0));
 
+  if (options_.tracking.waits_for_mapping) {
+    // Outside frame_mutex_: the mapping thread's IMU update may need it to finish.
+    mapping_stage_->WaitForBacklogAtMost(options_.tracking.max_queued_keyframes);
+  }
   std::unique_lock frames(frame_mutex_);
   const auto t1 = std::chrono::steady_clock::now();
   TrackingResult result = tracking_->Track(&frame);

@@ -48,6 +48,12 @@ struct TrackingOptions {
   /// While local mapping is busy a wanted keyframe is inserted only when fewer than this many
   /// wait in its queue (ORB-SLAM: 3); the busy mapping's BA is interrupted either way.
   int max_queued_keyframes = 3;
+  /// Threaded: before each frame, tracking waits while max_queued_keyframes keyframes wait
+  /// for local mapping, so it always has the room to insert the keyframes it wants. Off, a
+  /// tracker that outruns local mapping goes on without them (ORB-SLAM); with --stride 3 as
+  /// fast as it goes (84 camera frames per second of flight) that left stretches of flight
+  /// without keyframes (docs/BENCHMARKS.md).
+  bool waits_for_mapping = false;
   /// For this many frames after the two-view initialisation a keyframe every
   /// startup_keyframe_gap frames (c1 alone): the young map's landmarks are uncertain, and a
   /// frame's pose is stored relative to its keyframe, so frames that are keyframes get the

@@ -48,6 +48,7 @@ void ViInitializer::Reset() {
   sigma_in_force_ = 0.0;
   initialized_ = false;
   refinements_done_ = 0;
+  vi_start_t_ns_ = 0;
   attempts_ = 0;
   last_.reset();
 }
@@ -63,7 +64,12 @@ bool ViInitializer::Due(const map::Map& map) const {
            span_s >= options_.solver.min_duration_s;
   }
   return refinements_done_ < options_.refine_after_s.size() &&
-         span_s >= options_.refine_after_s[refinements_done_];
+         ScheduleTimeS(span_s, map.keyframe(chain.back())->t_ns) >=
+             options_.refine_after_s[refinements_done_];
+}
+
+double ViInitializer::ScheduleTimeS(double map_span_s, core::TimestampNs newest_t_ns) const {
+  return options_.refine_after_init ? core::NsToSeconds(newest_t_ns - vi_start_t_ns_) : map_span_s;
 }
 
 std::optional<MapTransform> ViInitializer::Solve(const map::Map& map) {
@@ -99,7 +105,7 @@ std::optional<MapTransform> ViInitializer::Solve(const map::Map& map) {
                          transform.result.scale_sigma <= options_.confirm_max_scale_sigma;
   } else {
     if (refinements_done_ >= options_.refine_after_s.size() ||
-        map_time_s < options_.refine_after_s[refinements_done_]) {
+        ScheduleTimeS(map_time_s, chain.back().t_ns) < options_.refine_after_s[refinements_done_]) {
       return std::nullopt;
     }
     ++refinements_done_;  // a failed refinement is not retried: the map is usable as it is
@@ -145,7 +151,10 @@ void ViInitializer::Apply(const MapTransform& transform, map::Map* map) {
   if (transform.first) map->TransformBodyFrames(transform.T_old_new_body);
   metric_ = true;
   sigma_in_force_ = transform.result.scale_sigma;
-  if (transform.confirms) initialized_ = true;
+  if (transform.confirms && !initialized_) {
+    initialized_ = true;
+    if (!chain.empty()) vi_start_t_ns_ = map->keyframe(chain.back())->t_ns;
+  }
   map->set_imu_initialized(initialized_);
 }
 

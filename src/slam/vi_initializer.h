@@ -39,6 +39,11 @@ struct ViInitializerOptions {
   /// cannot change the scale of a map its fixed keyframes hold; these can (60 s loop, SE3
   /// ATE 0.67 m with {5, 15} only, docs/BENCHMARKS.md).
   std::vector<double> refine_after_s = {5.0, 15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0};
+  /// refine_after_s counts from the start of the visual-inertial phase (ORB-SLAM3's mTinit)
+  /// instead of from the first keyframe. A flight that starts straight at constant speed
+  /// turns visual-inertial late (seq05: 27 s); counted from the first keyframe, its first
+  /// refinements came all at once and the last one before the flight's second half.
+  bool refine_after_init = false;
   /// Iterations of the visual-only global BA that precedes each refinement (0: none). The VI
   /// BAs bend the map to agree with the IMU at the current scale and gravity, so an
   /// inertial-only estimate on their poses only confirms them; the visual optimum restores
@@ -146,6 +151,9 @@ class ViInitializer {
   void Reset();
 
  private:
+  /// The time refine_after_s is compared with: the map's span, or the time since the VI start.
+  double ScheduleTimeS(double map_span_s, core::TimestampNs newest_t_ns) const;
+
   ViInitializerOptions options_;
   core::SE3 T_b_c_visual_, T_b_c_;
   double line_delay_s_ = 0.0;
@@ -153,6 +161,7 @@ class ViInitializer {
   bool metric_ = false;
   bool initialized_ = false;
   std::size_t refinements_done_ = 0;
+  core::TimestampNs vi_start_t_ns_ = 0;  ///< newest keyframe's time when the VI phase began
   int attempts_ = 0;
   std::optional<optimize::InertialInitResult> last_;
 };

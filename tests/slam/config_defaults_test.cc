@@ -28,6 +28,8 @@ TEST(ConfigDefaultsTest, TheViFileShowsTheInertialDefaults) {
   EXPECT_EQ(read.reintegrate_bias_change, defaults.reintegrate_bias_change);
   EXPECT_EQ(read.ba_stops_on_new_keyframe, defaults.ba_stops_on_new_keyframe);
   EXPECT_EQ(read.init.refine_after_s, defaults.init.refine_after_s);
+  EXPECT_EQ(read.init.refine_after_init, defaults.init.refine_after_init);
+  EXPECT_EQ(file.tracking.waits_for_mapping, TrackingOptions{}.waits_for_mapping);
   EXPECT_EQ(read.init.refine_min_sigma_ratio, defaults.init.refine_min_sigma_ratio);
   EXPECT_EQ(read.init.refine_visual_ba_iterations, defaults.init.refine_visual_ba_iterations);
   EXPECT_EQ(read.init.refine_visual_ba_hold_scale_sigma,
@@ -93,6 +95,21 @@ TEST(ConfigDefaultsTest, ThePyramidDepthDefaultsByMode) {
   const SystemOptions vi = LoadSystemOptions(file);
   EXPECT_EQ(vi.map.num_levels, 5);
   EXPECT_EQ(vi.mapping.num_levels, 5);
+  std::filesystem::remove(file);
+}
+
+// The two switches of session 15 are read, off unless set.
+TEST(ConfigDefaultsTest, TheWaitAndTheRefinementScheduleAreRead) {
+  const std::filesystem::path file = tests::UniqueTempPath("switches") += ".yaml";
+  std::ofstream(file) << "tracking:\n  waits_for_mapping: true\n"
+                      << "inertial:\n  enabled: true\n  init:\n    refine_after_init: true\n";
+  const SystemOptions set = LoadSystemOptions(file);
+  EXPECT_TRUE(set.tracking.waits_for_mapping);
+  EXPECT_TRUE(set.inertial.init.refine_after_init);
+  std::ofstream(file) << "inertial:\n  enabled: true\n";
+  const SystemOptions unset = LoadSystemOptions(file);
+  EXPECT_FALSE(unset.tracking.waits_for_mapping);
+  EXPECT_FALSE(unset.inertial.init.refine_after_init);
   std::filesystem::remove(file);
 }
 

@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -116,6 +119,47 @@ TEST(MappingStage, ResetAndDrainLeaveTheStageIdle) {
   EXPECT_TRUE(stage.Idle());
   EXPECT_LE(stage.history().size(), 6u);
   EXPECT_THROW(MappingStage(nullptr, MappingStageOptions{}), std::invalid_argument);
+}
+
+TEST(MappingStage, WaitForBacklogReturnsOnlyOnceEnoughKeyframesAreDone) {
+  OneKeyframeMap s;
+  LocalMapping mapping(s.map.get(), s.camera, core::SE3(), LocalMappingOptions{});
+  // The IMU update after each keyframe (after_keyframe) holds the thread until released.
+  std::mutex m;
+  std::condition_variable cv;
+  bool released = false;
+  MappingStageOptions options;
+  options.queue_capacity = 3;
+  options.after_keyframe = [&] {
+    std::unique_lock lock(m);
+    cv.wait(lock, [&] { return released; });
+  };
+  MappingStage stage(&mapping, options);
+  for (int i = 0; i < 3; ++i) stage.Submit(s.id);  // one in process, two queued
+  std::atomic<bool> returned{false};
+  std::size_t processed_at_return = 0;
+  std::thread tracker([&] {
+    stage.WaitForBacklogAtMost(1);
+    processed_at_return = stage.history().size();
+    returned = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_FALSE(returned) << "returned while three keyframes were pending";
+  {
+    std::lock_guard lock(m);
+    released = true;
+  }
+  cv.notify_all();
+  tracker.join();
+  EXPECT_GE(processed_at_return, 2u);
+  stage.Finish();
+  EXPECT_EQ(stage.history().size(), 3u);
+
+  MappingStageOptions inline_options;
+  inline_options.sequential = true;
+  MappingStage inline_stage(&mapping, inline_options);
+  inline_stage.WaitForBacklogAtMost(0);  // nothing is ever pending inline: returns at once
+  EXPECT_TRUE(inline_stage.Idle());
 }
 
 }  // namespace
