@@ -48,11 +48,11 @@ struct TrackingOptions {
   /// While local mapping is busy a wanted keyframe is inserted only when fewer than this many
   /// wait in its queue (ORB-SLAM: 3); the busy mapping's BA is interrupted either way.
   int max_queued_keyframes = 3;
-  /// Threaded: before each frame, tracking waits while max_queued_keyframes keyframes wait
-  /// for local mapping, so it always has the room to insert the keyframes it wants. Off, a
-  /// tracker that outruns local mapping goes on without them (ORB-SLAM); with --stride 3 as
-  /// fast as it goes (84 camera frames per second of flight) that left stretches of flight
-  /// without keyframes (docs/BENCHMARKS.md).
+  /// Threaded: before each frame, tracking waits while max_queued_keyframes keyframes are
+  /// pending in local mapping, so it has room for the keyframes it wants. Off (ORB-SLAM), a
+  /// tracker that outruns local mapping goes on without them. Off by default: on seq09 at
+  /// --stride 3 with a render beside it, on kept one map where off made two, but SE3 ATE was
+  /// 3.6 m (idle: 0.5-0.7 m); idle, it was no better than off (docs/BENCHMARKS.md, session 15).
   bool waits_for_mapping = false;
   /// For this many frames after the two-view initialisation a keyframe every
   /// startup_keyframe_gap frames (c1 alone): the young map's landmarks are uncertain, and a

@@ -42,7 +42,9 @@ struct ViInitializerOptions {
   /// refine_after_s counts from the start of the visual-inertial phase (ORB-SLAM3's mTinit)
   /// instead of from the first keyframe. A flight that starts straight at constant speed
   /// turns visual-inertial late (seq05: 27 s); counted from the first keyframe, its first
-  /// refinements came all at once and the last one before the flight's second half.
+  /// refinements came all at once and the last one before the flight's second half. Off by
+  /// default: on, seq05 went from 2 of 5 threaded runs under 0.1 % of the path to 3 of 3, but
+  /// seq02 x0.8 from 4 of 5 to 1 of 3 (docs/BENCHMARKS.md, session 15).
   bool refine_after_init = false;
   /// Iterations of the visual-only global BA that precedes each refinement (0: none). The VI
   /// BAs bend the map to agree with the IMU at the current scale and gravity, so an
