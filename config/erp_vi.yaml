@@ -117,6 +117,8 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     refine_after_init: false        # true: counted from the VI start (ORB-SLAM3's mTinit): threaded
                                     # seq05 (VI at 27 s) 3 of 3 under 0.1 % (2 of 5 off), seq02
                                     # x0.8 1 of 3 (4 of 5 off); docs/BENCHMARKS.md, session 15
+    refine_shift_after_late_start: true  # a VI start that finds 2+ refinements due delays
+                                    # the schedule by its lateness (first at once, same spacing)
     refine_visual_ba_iterations: 20  # visual-only global BA before each re-estimate...
     refine_visual_ba_hold_scale_sigma: 1.0e-4  # ...holding the metric scale (relative; 0: free)
     refine_min_sigma_ratio: 0.9     # applied only if its scale sigma beats the one in force

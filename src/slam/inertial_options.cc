@@ -41,6 +41,7 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
     init.GetInRange("max_gravity_sigma_rad", &s.max_gravity_sigma_rad, 1e-6, 3.2);
     init.Get("refine_after_s", &o->init.refine_after_s);
     init.Get("refine_after_init", &o->init.refine_after_init);
+    init.Get("refine_shift_after_late_start", &o->init.refine_shift_after_late_start);
     init.GetInRange("full_ba_window", &o->init.full_ba_window, 2, 100000);
     init.GetInRange("full_ba_iterations", &o->init.full_ba_iterations, 1, 1000);
     init.GetInRange("final_ba_iterations", &o->init.final_ba_iterations, 0, 10000);

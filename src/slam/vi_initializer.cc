@@ -49,6 +49,7 @@ void ViInitializer::Reset() {
   initialized_ = false;
   refinements_done_ = 0;
   vi_start_t_ns_ = 0;
+  late_start_shift_s_ = 0.0;
   attempts_ = 0;
   last_.reset();
 }
@@ -69,7 +70,8 @@ bool ViInitializer::Due(const map::Map& map) const {
 }
 
 double ViInitializer::ScheduleTimeS(double map_span_s, core::TimestampNs newest_t_ns) const {
-  return options_.refine_after_init ? core::NsToSeconds(newest_t_ns - vi_start_t_ns_) : map_span_s;
+  if (options_.refine_after_init) return core::NsToSeconds(newest_t_ns - vi_start_t_ns_);
+  return map_span_s - late_start_shift_s_;
 }
 
 std::optional<MapTransform> ViInitializer::Solve(const map::Map& map) {
@@ -153,7 +155,18 @@ void ViInitializer::Apply(const MapTransform& transform, map::Map* map) {
   sigma_in_force_ = transform.result.scale_sigma;
   if (transform.confirms && !initialized_) {
     initialized_ = true;
-    if (!chain.empty()) vi_start_t_ns_ = map->keyframe(chain.back())->t_ns;
+    if (!chain.empty()) {
+      vi_start_t_ns_ = map->keyframe(chain.back())->t_ns;
+      const double vi_start_span_s =
+          core::NsToSeconds(vi_start_t_ns_ - map->keyframe(chain[0])->t_ns);
+      // Only a start that finds two or more refinements due shifts the schedule: one due at
+      // once is the schedule as it was (and as every flight but seq05 had it).
+      const std::vector<double>& times = options_.refine_after_s;
+      if (options_.refine_shift_after_late_start && times.size() >= 2 &&
+          vi_start_span_s >= times[1]) {
+        late_start_shift_s_ = vi_start_span_s - times[0];
+      }
+    }
   }
   map->set_imu_initialized(initialized_);
 }

@@ -46,6 +46,13 @@ struct ViInitializerOptions {
   /// default: on, seq05 went from 2 of 5 threaded runs under 0.1 % of the path to 3 of 3, but
   /// seq02 x0.8 from 4 of 5 to 1 of 3 (docs/BENCHMARKS.md, session 15).
   bool refine_after_init = false;
+  /// Counted from the first keyframe (refine_after_init false), a visual-inertial start that
+  /// finds two or more refinements due (later than refine_after_s[1]) delays the whole schedule
+  /// by its lateness for refine_after_s[0]: the first refinement comes on the next keyframe, the
+  /// others keep their spacing after it. Without it every refinement already due fires at once
+  /// on the same keyframes (seq05: three at 27-29 s) and the last one before the flight's second
+  /// half. Earlier starts (every other flight of session 15: 4.3-7.6 s of map) keep it.
+  bool refine_shift_after_late_start = true;
   /// Iterations of the visual-only global BA that precedes each refinement (0: none). The VI
   /// BAs bend the map to agree with the IMU at the current scale and gravity, so an
   /// inertial-only estimate on their poses only confirms them; the visual optimum restores
@@ -153,7 +160,8 @@ class ViInitializer {
   void Reset();
 
  private:
-  /// The time refine_after_s is compared with: the map's span, or the time since the VI start.
+  /// The time refine_after_s is compared with: the map's span (less late_start_shift_s_), or
+  /// the time since the VI start.
   double ScheduleTimeS(double map_span_s, core::TimestampNs newest_t_ns) const;
 
   ViInitializerOptions options_;
@@ -164,6 +172,8 @@ class ViInitializer {
   bool initialized_ = false;
   std::size_t refinements_done_ = 0;
   core::TimestampNs vi_start_t_ns_ = 0;  ///< newest keyframe's time when the VI phase began
+  /// How late the VI phase began for refine_after_s[0], in seconds of map (>= 0).
+  double late_start_shift_s_ = 0.0;
   int attempts_ = 0;
   std::optional<optimize::InertialInitResult> last_;
 };

@@ -29,6 +29,7 @@ TEST(ConfigDefaultsTest, TheViFileShowsTheInertialDefaults) {
   EXPECT_EQ(read.ba_stops_on_new_keyframe, defaults.ba_stops_on_new_keyframe);
   EXPECT_EQ(read.init.refine_after_s, defaults.init.refine_after_s);
   EXPECT_EQ(read.init.refine_after_init, defaults.init.refine_after_init);
+  EXPECT_EQ(read.init.refine_shift_after_late_start, defaults.init.refine_shift_after_late_start);
   EXPECT_EQ(file.tracking.waits_for_mapping, TrackingOptions{}.waits_for_mapping);
   EXPECT_EQ(read.init.refine_min_sigma_ratio, defaults.init.refine_min_sigma_ratio);
   EXPECT_EQ(read.init.refine_visual_ba_iterations, defaults.init.refine_visual_ba_iterations);
@@ -102,14 +103,17 @@ TEST(ConfigDefaultsTest, ThePyramidDepthDefaultsByMode) {
 TEST(ConfigDefaultsTest, TheWaitAndTheRefinementScheduleAreRead) {
   const std::filesystem::path file = tests::UniqueTempPath("switches") += ".yaml";
   std::ofstream(file) << "tracking:\n  waits_for_mapping: true\n"
-                      << "inertial:\n  enabled: true\n  init:\n    refine_after_init: true\n";
+                      << "inertial:\n  enabled: true\n  init:\n    refine_after_init: true\n"
+                      << "    refine_shift_after_late_start: false\n";
   const SystemOptions set = LoadSystemOptions(file);
   EXPECT_TRUE(set.tracking.waits_for_mapping);
   EXPECT_TRUE(set.inertial.init.refine_after_init);
+  EXPECT_FALSE(set.inertial.init.refine_shift_after_late_start);
   std::ofstream(file) << "inertial:\n  enabled: true\n";
   const SystemOptions unset = LoadSystemOptions(file);
   EXPECT_FALSE(unset.tracking.waits_for_mapping);
   EXPECT_FALSE(unset.inertial.init.refine_after_init);
+  EXPECT_TRUE(unset.inertial.init.refine_shift_after_late_start);
   std::filesystem::remove(file);
 }
 
