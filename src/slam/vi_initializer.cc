@@ -64,14 +64,15 @@ bool ViInitializer::Due(const map::Map& map) const {
     return static_cast<int>(chain.size()) >= options_.solver.min_keyframes &&
            span_s >= options_.solver.min_duration_s;
   }
-  return refinements_done_ < options_.refine_after_s.size() &&
-         ScheduleTimeS(span_s, map.keyframe(chain.back())->t_ns) >=
-             options_.refine_after_s[refinements_done_];
+  return RefinementDue(span_s, map.keyframe(chain.back())->t_ns);
 }
 
-double ViInitializer::ScheduleTimeS(double map_span_s, core::TimestampNs newest_t_ns) const {
-  if (options_.refine_after_init) return core::NsToSeconds(newest_t_ns - vi_start_t_ns_);
-  return map_span_s - late_start_shift_s_;
+bool ViInitializer::RefinementDue(double map_span_s, core::TimestampNs newest_t_ns) const {
+  if (refinements_done_ >= options_.refine_after_s.size()) return false;
+  const double schedule_time_s = options_.refine_after_init
+                                     ? core::NsToSeconds(newest_t_ns - vi_start_t_ns_)
+                                     : map_span_s - late_start_shift_s_;
+  return schedule_time_s >= options_.refine_after_s[refinements_done_];
 }
 
 std::optional<MapTransform> ViInitializer::Solve(const map::Map& map) {
@@ -106,10 +107,7 @@ std::optional<MapTransform> ViInitializer::Solve(const map::Map& map) {
     transform.confirms = transform.result.success &&
                          transform.result.scale_sigma <= options_.confirm_max_scale_sigma;
   } else {
-    if (refinements_done_ >= options_.refine_after_s.size() ||
-        ScheduleTimeS(map_time_s, chain.back().t_ns) < options_.refine_after_s[refinements_done_]) {
-      return std::nullopt;
-    }
+    if (!RefinementDue(map_time_s, chain.back().t_ns)) return std::nullopt;
     ++refinements_done_;  // a failed refinement is not retried: the map is usable as it is
     optimize::InertialInitOptions refine = options_.solver;
     refine.min_keyframes = 3;

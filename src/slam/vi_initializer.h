@@ -160,9 +160,9 @@ class ViInitializer {
   void Reset();
 
  private:
-  /// The time refine_after_s is compared with: the map's span (less late_start_shift_s_), or
-  /// the time since the VI start.
-  double ScheduleTimeS(double map_span_s, core::TimestampNs newest_t_ns) const;
+  /// Whether the next refinement's time has come: refine_after_s against the map's span (less
+  /// late_start_shift_s_), or against the time since the VI start (refine_after_init).
+  bool RefinementDue(double map_span_s, core::TimestampNs newest_t_ns) const;
 
   ViInitializerOptions options_;
   core::SE3 T_b_c_visual_, T_b_c_;
