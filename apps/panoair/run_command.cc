@@ -194,6 +194,12 @@ void RunSlam(const RunArgs& args) {
   spdlog::info("run: tracked {}/{} frames, {} keyframes, {:.1f} fps; wrote {}", st.tracked,
                st.frames, keyframes.size(), st.frames / std::max(wall_s, 1e-9),
                args.output.string());
+  if (st.initialisations > 1) {
+    spdlog::warn(
+        "run: tracking was lost, {} maps; the trajectory files hold the longest ({} "
+        "of {} tracked frames)",
+        st.initialisations, frames.size(), st.tracked);
+  }
 }
 
 }  // namespace

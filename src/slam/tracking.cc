@@ -164,6 +164,14 @@ TrackingResult Tracking::Track(Frame* frame) {
       last_frame_ = *frame;
       return result;
     }
+    // A lost map is archived and a new one starts: worth a line at the default log level.
+    spdlog::warn(
+        "track: lost at image {} (stamp {:.3f} s): motion model {} ({} matches, {} inliers), "
+        "reference keyframe {} ({} matches, {} inliers), local-map inliers {} (< {}); a new map "
+        "starts",
+        frame->image_index, 1e-9 * static_cast<double>(frame->t_ns), motion_ok ? "ok" : "failed",
+        c.motion_matches, c.motion_inliers, reference, c.reference_matches, c.reference_inliers,
+        inliers, options_.min_inliers);
     state_ = TrackingState::kLost;
     result.state = state_;
     result.inliers = inliers;
