@@ -135,6 +135,9 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     fix_edge_state: false           # hold the velocity and biases of the keyframe before the
                                     # window too (ORB-SLAM3): held, they bent the 120 s flight
                                     # (Sim3 ATE 0.58 m; free 0.08 m, docs/BENCHMARKS.md)
+    edge_bias_prior_s: 1.0          # free, its biases get a prior at their estimate: the IMU's
+                                    # bias random walk over this many seconds (0: none); seq17
+                                    # SE3 ATE median 1.331 m with none (docs/BENCHMARKS.md)
     max_iterations: 10
     chi2_threshold: 5.991
     stops_on_new_keyframe: false    # a new keyframe does not cut the VI BA short (threaded)

@@ -4,6 +4,7 @@
 #include <ceres/sphere_manifold.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <shared_mutex>
@@ -61,6 +62,7 @@ ViBAProblem GatherViBAProblem(const map::Map& map, map::KeyframeId current,
   // The velocity and biases of the keyframe whose pose is fixed: the one before the window,
   // free unless fix_edge_state (see there).
   bool oldest_state_free = !options.fix_edge_state;
+  const bool edge_before_window = fixed != map::kNoId;
   if (fixed == map::kNoId) {
     // The chain reached its start: its oldest keyframe holds the gauge (4 dof are unobservable
     // with an IMU: position and yaw; its pose fixes 6, the extra 2 are the tilt, which
@@ -131,6 +133,15 @@ ViBAProblem GatherViBAProblem(const map::Map& map, map::KeyframeId current,
       problem.inertial_edges.push_back(edge);
     }
   }
+  const ViBAProblem::State& edge_state = problem.states.front();
+  if (edge_before_window && !edge_state.fixed && options.edge_bias_prior_s > 0.0 &&
+      !problem.inertial_edges.empty() && problem.inertial_edges.front().from == 0) {
+    const imu::NoiseParams& noise = problem.inertial_edges.front().preintegrated->noise();
+    const double root_s = std::sqrt(options.edge_bias_prior_s);
+    problem.edge_bias_prior = map.keyframe(fixed)->inertial->bias;
+    problem.edge_bias_prior_sigma_gyro = noise.gyroscope_random_walk * root_s;
+    problem.edge_bias_prior_sigma_accel = noise.accelerometer_random_walk * root_s;
+  }
   return problem;
 }
 
@@ -175,6 +186,13 @@ void SolveViBAProblem(const camera::Equirectangular& camera, const core::SE3& T_
       }
       ceres_problem->AddResidualBlock(new BiasWalkCost(edge.preintegrated->bias_walk_covariance()),
                                       nullptr, i.bg.data(), i.ba.data(), j.bg.data(), j.ba.data());
+    }
+    if (problem->edge_bias_prior_sigma_gyro > 0.0 && problem->edge_bias_prior_sigma_accel > 0.0) {
+      ViBAProblem::State& edge_state = problem->states.front();
+      ceres_problem->AddResidualBlock(
+          new BiasPriorCost(problem->edge_bias_prior, problem->edge_bias_prior_sigma_gyro,
+                            problem->edge_bias_prior_sigma_accel),
+          nullptr, edge_state.bg.data(), edge_state.ba.data());
     }
   };
   SolveBAProblem(camera, T_b_c, VisualOptions(options), &problem->visual, stats, add_inertial);

@@ -38,6 +38,10 @@ struct ViLocalBAOptions {
   /// ATE 0.581 m held; +0.3 to +0.8 %, 0.077 m free (monocular: 0.115 m; docs/BENCHMARKS.md,
   /// session 10).
   bool fix_edge_state = false;
+  /// With that state free: a prior on its biases at their current estimate, whose covariance
+  /// is the IMU's bias random walk over this many seconds (sigma = random_walk * sqrt(s)), so
+  /// that a window cannot shift all its biases at no cost; 0: none. The velocity stays free.
+  double edge_bias_prior_s = 0.0;
   int max_iterations = 10;
   double huber_delta = std::sqrt(5.991);  ///< sigma-weighted pixels, visual residuals only
   double chi2_threshold = 5.991;          ///< 2 dof 95 %: observations above are removed
@@ -89,6 +93,11 @@ struct ViBAProblem {
   std::vector<InertialEdge> inertial_edges;
   /// The gravity direction, world frame, unit; a free block when options.estimate_gravity.
   std::array<double, 3> gravity_direction{0.0, 0.0, -1.0};
+  /// options.edge_bias_prior_s: the prior on states[0]'s biases (their estimate at the
+  /// gather) and its sigmas (rad/s, m/s^2); sigmas 0: no prior.
+  imu::ImuBias edge_bias_prior;
+  double edge_bias_prior_sigma_gyro = 0.0;
+  double edge_bias_prior_sigma_accel = 0.0;
 };
 
 /// Gathers the problem of ViLocalBundleAdjustment: the window follows inertial->previous from

@@ -58,6 +58,7 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
     ba.GetInRange("window", &o->ba.window, 2, 1000);
     ba.GetInRange("max_fixed_keyframes", &o->ba.max_fixed_keyframes, 0, 100000);
     ba.Get("fix_edge_state", &o->ba.fix_edge_state);
+    ba.GetInRange("edge_bias_prior_s", &o->ba.edge_bias_prior_s, 0.0, 1e6);
     ba.GetInRange("max_iterations", &o->ba.max_iterations, 1, 1000);
     ba.GetInRange("chi2_threshold", &o->ba.chi2_threshold, 0.1, kInf);
     ba.Get("stops_on_new_keyframe", &o->ba_stops_on_new_keyframe);

@@ -12,8 +12,18 @@ namespace panoair::slam {
 struct InertialOptions {
   bool enabled = false;
   ViInitializerOptions init;
-  /// The VI local BA that replaces the visual one once the IMU is initialised.
-  optimize::ViLocalBAOptions ba;
+  /// The VI local BA that replaces the visual one once the IMU is initialised. The system's
+  /// default holds the biases of the keyframe before the window with a prior (the bias random
+  /// walk over 1 s, about one keyframe interval, i.e. one BA): without it each window may
+  /// shift its biases at no cost, and on a straight leg at constant speed an accelerometer
+  /// bias along the flight is an acceleration the IMU cannot tell apart. seq17 (night, 1900 m,
+  /// straight legs), 5 threaded runs, SE3 ATE median 1.331 -> 0.480 m, size error up to +0.81
+  /// -> within -0.29..+0.47 % (docs/BENCHMARKS.md, session 17).
+  optimize::ViLocalBAOptions ba = [] {
+    optimize::ViLocalBAOptions o;
+    o.edge_bias_prior_s = 1.0;
+    return o;
+  }();
   /// Whether a keyframe arriving during the VI local BA stops it (the visual BA always may).
   /// Off: measured on the 20 s loop, threaded, 3 runs each, SE3 ATE 0.107 / 0.167 / 0.166 m
   /// against 0.270 / 0.131 / 0.252 m with the stop (an unconverged window leaves the newest

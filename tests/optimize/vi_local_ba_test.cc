@@ -160,6 +160,54 @@ TEST_F(ViLocalBATest, GatherTakesTheTimeWindowAndFixesTheKeyframeBefore) {
   EXPECT_EQ(fixed, (std::set<map::KeyframeId>{vi.ids[1], vi.ids[2], vi.ids[3]}));
 }
 
+// edge_bias_prior_s: the free edge state's biases get a prior at their estimate with the
+// bias random walk's sigma over that time; it holds them where a window would move them.
+TEST_F(ViLocalBATest, EdgeBiasPriorHoldsTheBiasesOfTheKeyframeBeforeTheWindow) {
+  SceneOptions scene_options;
+  scene_options.noise_px = 0.0;
+  ViScene vi = Make(scene_options);
+  const map::KeyframeId edge = vi.ids[kKeyframes - 11];
+  // The edge keyframe's accelerometer bias off by 0.05 m/s^2: the window's noise-free
+  // inertial residuals pull it back to the truth unless a prior holds it.
+  const Eigen::Vector3d accel_offset(0.05, -0.03, 0.04);
+  vi.scene.map->mutable_keyframe(edge)->inertial->bias.accel += accel_offset;
+  const imu::ImuBias held = vi.scene.map->keyframe(edge)->inertial->bias;
+
+  ViLocalBAOptions options;
+  options.edge_bias_prior_s = 4.0;
+  const ViBAProblem problem = GatherViBAProblem(*vi.scene.map, vi.ids.back(), options);
+  ASSERT_FALSE(problem.states.empty());
+  EXPECT_FALSE(problem.states[0].fixed);
+  const imu::NoiseParams& noise = problem.inertial_edges.front().preintegrated->noise();
+  EXPECT_DOUBLE_EQ(problem.edge_bias_prior_sigma_gyro, 2.0 * noise.gyroscope_random_walk);
+  EXPECT_DOUBLE_EQ(problem.edge_bias_prior_sigma_accel, 2.0 * noise.accelerometer_random_walk);
+  EXPECT_EQ(problem.edge_bias_prior.accel, held.accel);
+  EXPECT_EQ(problem.edge_bias_prior.gyro, held.gyro);
+  // Off by default, and never on a held edge state.
+  EXPECT_EQ(GatherViBAProblem(*vi.scene.map, vi.ids.back(), {}).edge_bias_prior_sigma_accel, 0.0);
+  options.fix_edge_state = true;
+  EXPECT_EQ(GatherViBAProblem(*vi.scene.map, vi.ids.back(), options).edge_bias_prior_sigma_accel,
+            0.0);
+
+  for (const double prior_s : {0.0, 1e-4}) {
+    SCOPED_TRACE(prior_s);
+    ViScene copy = Make(scene_options);
+    copy.scene.map->mutable_keyframe(edge)->inertial->bias.accel += accel_offset;
+    ViLocalBAOptions solve_options;
+    solve_options.edge_bias_prior_s = prior_s;
+    ViLocalBundleAdjustment(*copy.scene.map, copy.ids.back(), camera_, T_b_c_, kGravityW,
+                            solve_options);
+    const Eigen::Vector3d accel = copy.scene.map->keyframe(edge)->inertial->bias.accel;
+    if (prior_s == 0.0) {
+      // Free: most of the offset is gone.
+      EXPECT_LT((accel - copy.bias_true.accel).norm(), 0.3 * accel_offset.norm());
+    } else {
+      // Held (sigma 1.8e-6 m/s^2): within a percent of the offset.
+      EXPECT_LT((accel - held.accel).norm(), 0.01 * accel_offset.norm());
+    }
+  }
+}
+
 TEST_F(ViLocalBATest, RecoversPerturbedStatesAndKeepsFixedOnesNoiseFree) {
   for (const bool fix_edge : {true, false}) {
     SCOPED_TRACE(fix_edge ? "edge state fixed" : "edge state free");

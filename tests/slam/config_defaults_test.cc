@@ -54,6 +54,7 @@ TEST(ConfigDefaultsTest, TheViFileShowsTheInertialDefaults) {
   EXPECT_EQ(read.ba.window, defaults.ba.window);
   EXPECT_EQ(read.ba.max_fixed_keyframes, defaults.ba.max_fixed_keyframes);
   EXPECT_EQ(read.ba.fix_edge_state, defaults.ba.fix_edge_state);
+  EXPECT_EQ(read.ba.edge_bias_prior_s, defaults.ba.edge_bias_prior_s);
   EXPECT_EQ(read.ba.max_iterations, defaults.ba.max_iterations);
   EXPECT_EQ(read.pose.rounds, defaults.pose.rounds);
 }
