@@ -167,7 +167,7 @@ TEST_F(ViLocalBATest, EdgeBiasPriorHoldsTheBiasesOfTheKeyframeBeforeTheWindow) {
   scene_options.noise_px = 0.0;
   ViScene vi = Make(scene_options);
   const map::KeyframeId edge = vi.ids[kKeyframes - 11];
-  // The edge keyframe's accelerometer bias off by 0.05 m/s^2: the window's noise-free
+  // The edge keyframe's accelerometer bias off by 0.07 m/s^2: the window's noise-free
   // inertial residuals pull it back to the truth unless a prior holds it.
   const Eigen::Vector3d accel_offset(0.05, -0.03, 0.04);
   vi.scene.map->mutable_keyframe(edge)->inertial->bias.accel += accel_offset;
