@@ -143,6 +143,8 @@ void RunSlam(const RunArgs& args) {
     j["peak_memory_mib"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
   }
   j["fps"] = st.frames / std::max(wall_s, 1e-9);
+  // Without the final VI BA, which runs after the last frame: the rate tracking kept.
+  j["fps_without_final_ba"] = st.frames / std::max(wall_s - 1e-3 * st.final_vi_ba_ms, 1e-9);
   j["time_ms"]["extraction"] = TimingJson(st.extraction_ms);
   j["time_ms"]["tracking"] = TimingJson(st.tracking_ms);
   j["mode"] = args.sequential ? "sequential" : "threaded";

@@ -78,8 +78,12 @@ struct ViInitializerOptions {
   /// seq02 flights (docs/BENCHMARKS.md, session 13).
   int full_ba_iterations = 50;
   /// Iterations of a VI BA over every keyframe of the map once the run ends (System::Finish;
-  /// 0: none).
-  int final_ba_iterations = 0;
+  /// 0: none). The local BAs hold the map's scale by their fixed keyframes, and the refinements
+  /// solve it on the visual rotations; this lets the whole inertial chain set it. Threaded,
+  /// against 0: seq11 (night, 481 m) SE3 ATE 0.403-0.577 m, size +0.55 to +0.82 % -> 0.027-0.228
+  /// m, -0.07 to +0.31 %; seq04, seq05, seq13, seq17 and seq02 better too, for 3-38 s after the
+  /// last frame (docs/BENCHMARKS.md, session 18).
+  int final_ba_iterations = 50;
   /// The full VI BA estimates the gravity direction with the map (see
   /// optimize::ViLocalBAOptions::estimate_gravity).
   bool full_ba_gravity = true;
