@@ -37,7 +37,6 @@ TEST(ConfigDefaultsTest, TheViFileShowsTheInertialDefaults) {
             defaults.init.refine_visual_ba_hold_scale_sigma);
   EXPECT_EQ(read.init.confirm_max_scale_sigma, defaults.init.confirm_max_scale_sigma);
   EXPECT_EQ(read.init.full_ba_window, defaults.init.full_ba_window);
-  EXPECT_EQ(read.init.final_ba_iterations, defaults.init.final_ba_iterations);
   EXPECT_EQ(read.init.full_ba_iterations, defaults.init.full_ba_iterations);
   EXPECT_EQ(read.init.full_ba_gravity, defaults.init.full_ba_gravity);
   EXPECT_EQ(read.init.final_ba_iterations, defaults.init.final_ba_iterations);
