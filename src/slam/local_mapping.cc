@@ -78,12 +78,16 @@ void LocalMapping::ProcessKeyframe(map::KeyframeId keyframe, std::atomic<bool>* 
         std::shared_lock lock(map_->mutex());
         imu_ready = map_->imu_initialized();
       }
-      // Both take the map's lock themselves.
+      // Both take the map's lock themselves. `stoppable` is the flag the BA watches: the VI BA
+      // may run to the end (ba_stops_on_new_keyframe), and then a keyframe that arrived during
+      // it stopped nothing.
+      const std::atomic<bool>* stoppable = abort;
       if (imu_ready) {
         optimize::ViLocalBAOptions ba = inertial_->ba;
         ba.visual_noise_px = inertial_->visual_noise_px;
         ba.residual = options_.ba.residual;
         ba.abort = inertial_->ba_stops_on_new_keyframe ? abort : nullptr;
+        stoppable = ba.abort;
         ba.line_delay_s = line_delay_s_;
         stats_.ba = optimize::ViLocalBundleAdjustment(*map_, keyframe, camera_, T_b_c_, g_w_, ba);
         ReintegrateMovedBiases(keyframe);
@@ -94,7 +98,7 @@ void LocalMapping::ProcessKeyframe(map::KeyframeId keyframe, std::atomic<bool>* 
         stats_.ba = optimize::LocalBundleAdjustment(*map_, keyframe, camera_, T_b_c_, ba);
       }
       stats_.ba_ran = true;
-      stats_.ba_aborted = abort != nullptr && abort->load();
+      stats_.ba_aborted = stoppable != nullptr && stoppable->load();
     }
   }
   stats_.ba_ms = MsSince(t);
