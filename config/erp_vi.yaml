@@ -84,6 +84,9 @@ covisibility_threshold: 15  # shared landmarks for a covisibility edge
 inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inertial mode
   enabled: true
   rolling_shutter_correction: true  # predict observations at their row's time (shutter: rolling)
+  frame_reference: last_frame_until_mapped  # each frame optimised with the previous one under
+                                    # its prior until local mapping changes the newest keyframe,
+                                    # then that keyframe; or: keyframe, last_frame (ORB-SLAM3)
   dead_reckoning_s: 1.0             # too few inliers: keep the IMU prediction this long
   max_keyframe_gap_s: 1.0           # a keyframe at least this often; culling keeps gaps below
                                     # (ORB-SLAM3: 0.5; 1.0 is as accurate threaded and ~1.6x

@@ -22,7 +22,7 @@ struct InertialState {
 };
 
 /// Visual-inertial pose optimisation of the current frame j against a fixed reference i (the
-/// last keyframe, or the last frame), as ORB-SLAM3's PoseInertialOptimizationLastKeyFrame
+/// newest keyframe), as ORB-SLAM3's PoseInertialOptimizationLastKeyFrame
 /// (Campos et al., T-RO 2021, Sec. VI-A): the free 15-dof state of j, an InertialCost from i
 /// to j (Forster et al., T-RO 2017), a BiasWalkCost from b_i to b_j, and the visual
 /// observations of fixed points with the 4-round chi-square classification of OptimizePose
@@ -39,6 +39,14 @@ struct PoseInertialOptions {
   double visual_noise_px = 1.0;
 };
 
+/// What a frame's VI pose optimisation leaves for the next one (ORB-SLAM3's ConstraintPoseImu):
+/// the state and its information matrix (inverse covariance) in the tangent [dp, dphi (as
+/// PoseManifold), dv, dbg, dba] at that state.
+struct InertialPrior {
+  InertialState state;
+  Eigen::Matrix<double, 15, 15> information = Eigen::Matrix<double, 15, 15>::Zero();
+};
+
 /// The optimised state of the frame and the classification of its observations.
 struct PoseInertialResult {
   InertialState state;
@@ -48,6 +56,10 @@ struct PoseInertialResult {
   /// finite. The IMU constrains the state even without inliers: callers judge tracking
   /// quality by num_inliers.
   bool converged = false;
+  /// The frame's information at `state` in InertialPrior's tangent, from the inlier
+  /// observations (no robust kernel), the IMU and the bias walk; with a previous frame (the
+  /// frame-to-frame variant) that frame is marginalised out (Schur complement).
+  Eigen::Matrix<double, 15, 15> information = Eigen::Matrix<double, 15, 15>::Zero();
 };
 
 /// Refines the state of frame j from `initial` (e.g. Preintegrated::Predict from the
@@ -58,6 +70,20 @@ PoseInertialResult OptimizePoseInertial(
     const camera::Equirectangular& camera, const core::SE3& T_b_c, const Eigen::Vector3d& g_w,
     const InertialState& reference,
     const std::shared_ptr<const imu::Preintegrated>& reference_to_frame,
+    const InertialState& initial, const std::vector<PoseObservation>& observations,
+    const PoseInertialOptions& options);
+
+/// The frame-to-frame variant, ORB-SLAM3's PoseInertialOptimizationLastFrame (Campos et al.,
+/// T-RO 2021, Sec. VI-A), for frames while local mapping has not changed the newest keyframe:
+/// the states of the previous frame i and the current frame j are both free, i under the
+/// prior its own optimisation left (InertialPrior), with the same residuals between them as
+/// above and the current frame's observations. Then the observations correct the velocity too:
+/// against a fixed reference the velocity of j only follows v_i through the IMU. The result's
+/// information marginalises i out and is the prior of the next frame.
+PoseInertialResult OptimizePoseInertialFromFrame(
+    const camera::Equirectangular& camera, const core::SE3& T_b_c, const Eigen::Vector3d& g_w,
+    const InertialPrior& previous,
+    const std::shared_ptr<const imu::Preintegrated>& previous_to_frame,
     const InertialState& initial, const std::vector<PoseObservation>& observations,
     const PoseInertialOptions& options);
 

@@ -2,6 +2,7 @@
 
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace panoair::slam {
 
@@ -19,6 +20,24 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   node.Get("enabled", &o->enabled);
   node.Get("rolling_shutter_correction", &o->rolling_shutter_correction);
+  {
+    const FrameReference fallback = o->frame_reference;
+    std::string text = fallback == FrameReference::kKeyframe    ? "keyframe"
+                       : fallback == FrameReference::kLastFrame ? "last_frame"
+                                                                : "last_frame_until_mapped";
+    node.Get("frame_reference", &text);
+    if (text == "keyframe") {
+      o->frame_reference = FrameReference::kKeyframe;
+    } else if (text == "last_frame_until_mapped") {
+      o->frame_reference = FrameReference::kLastFrameUntilMapped;
+    } else if (text == "last_frame") {
+      o->frame_reference = FrameReference::kLastFrame;
+    } else {
+      node.Fail(
+          "frame_reference",
+          "expected 'keyframe', 'last_frame_until_mapped' or 'last_frame', got '" + text + "'");
+    }
+  }
   node.GetInRange("dead_reckoning_s", &o->dead_reckoning_s, 0.0, 10.0);
   node.GetInRange("max_keyframe_gap_s", &o->max_keyframe_gap_s, 0.05, 10.0);
   node.GetInRange("min_keyframes_before_culling", &o->min_keyframes_before_culling, 0, 100000);

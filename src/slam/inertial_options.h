@@ -3,6 +3,7 @@
 #include "core/config.h"
 #include "optimize/pose_inertial.h"
 #include "optimize/vi_local_ba.h"
+#include "slam/inertial_tracker.h"
 #include "slam/vi_initializer.h"
 
 namespace panoair::slam {
@@ -31,6 +32,13 @@ struct InertialOptions {
   bool ba_stops_on_new_keyframe = false;
   /// The visual-inertial pose optimisation of every frame once the IMU is initialised.
   optimize::PoseInertialOptions pose;
+  /// What each frame is optimised against (FrameReference). Against the newest keyframe held
+  /// fixed, the frame's velocity only follows the keyframe's through the IMU; when local
+  /// mapping falls behind (threaded `--stride 3`: 3.6-4.5 s of flight per second), keyframes
+  /// made from such frames carried velocities 1 m/s off into the BA and tracking was lost in 2
+  /// of 8 runs on seq11. From the previous frame under its prior (ORB-SLAM3) the observations
+  /// correct the velocity too (docs/BENCHMARKS.md, session 19).
+  FrameReference frame_reference = FrameReference::kLastFrameUntilMapped;
   /// Predict every observation with the pose at its row's time where cam0 is rolling-shutter.
   bool rolling_shutter_correction = true;
   /// After the IMU is initialised, a frame that tracks too few inliers keeps its IMU

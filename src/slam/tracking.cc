@@ -126,7 +126,7 @@ TrackingResult Tracking::Track(Frame* frame) {
   reference_state_.reset();
   if (inertial_ != nullptr) {
     std::shared_lock lock(map_->mutex());
-    predicted_ = inertial_->Predict(*map_, g_w_);
+    predicted_ = inertial_->Predict(*map_, g_w_, inertial_options_.frame_reference);
     if (predicted_) reference_state_ = inertial_->KeyframeState(*map_);
   }
   const std::optional<optimize::InertialState> prediction = predicted_;
@@ -162,6 +162,7 @@ TrackingResult Tracking::Track(Frame* frame) {
       result.T_w_b = frame->T_w_b;
       frame->reference_keyframe = reference_keyframe_;
       last_frame_ = *frame;
+      inertial_->OnFrameDone(frame->t_ns, false);  // an IMU guess is no reference
       return result;
     }
     // A lost map is archived and a new one starts: worth a line at the default log level.
@@ -190,6 +191,7 @@ TrackingResult Tracking::Track(Frame* frame) {
   }
   frame->reference_keyframe = reference_keyframe_;
   last_frame_ = *frame;
+  if (inertial_ != nullptr) inertial_->OnFrameDone(frame->t_ns, true);
   return result;
 }
 
@@ -578,7 +580,7 @@ map::KeyframeId Tracking::InsertKeyframe(const Frame& frame) {
   if (map::Keyframe* prev = map_->mutable_keyframe(previous); prev != nullptr && prev->inertial) {
     prev->inertial->next = id;
   }
-  inertial_->OnKeyframe(id, frame.t_ns);
+  inertial_->OnKeyframe(id, frame.t_ns, frame.T_w_b);
   return id;
 }
 

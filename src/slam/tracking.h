@@ -97,8 +97,9 @@ class Tracking {
 
   /// Visual-inertial mode (Campos et al., ORB-SLAM3, 2021): `inertial` (owned by the caller)
   /// keeps the keyframes' preintegration chain from now on, and once the map's IMU is
-  /// initialised each frame is predicted from the newest keyframe's state and refined by the
-  /// visual-inertial pose optimisation. line_delay_s > 0 predicts the observations with the
+  /// initialised each frame is predicted by the IMU from the previous frame's state or the
+  /// newest keyframe's (InertialTracker::Predict) and refined by the visual-inertial pose
+  /// optimisation. line_delay_s > 0 predicts the observations with the
   /// rolling-shutter model. Call before the first frame.
   void EnableInertial(InertialTracker* inertial, const InertialOptions& options,
                       const Eigen::Vector3d& g_w, double line_delay_s);

@@ -25,6 +25,7 @@ TEST(ConfigDefaultsTest, TheViFileShowsTheInertialDefaults) {
   EXPECT_EQ(read.min_keyframes_before_culling, defaults.min_keyframes_before_culling);
   EXPECT_EQ(read.init.solver.model_position_offsets, defaults.init.solver.model_position_offsets);
   EXPECT_EQ(read.dead_reckoning_s, defaults.dead_reckoning_s);
+  EXPECT_EQ(read.frame_reference, defaults.frame_reference);
   EXPECT_EQ(read.reintegrate_bias_change, defaults.reintegrate_bias_change);
   EXPECT_EQ(read.ba_stops_on_new_keyframe, defaults.ba_stops_on_new_keyframe);
   EXPECT_EQ(read.init.refine_after_s, defaults.init.refine_after_s);
