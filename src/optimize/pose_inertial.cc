@@ -41,6 +41,32 @@ struct FrameState {
     return std::all_of(pose.begin(), pose.end(), [](double x) { return std::isfinite(x); }) &&
            v.allFinite() && bg.allFinite() && ba.allFinite();
   }
+  // The state moved by a tangent step.
+  FrameState Plus(const Eigen::Matrix<double, 15, 1>& dx) const {
+    FrameState out = *this;
+    PoseManifold().Plus(pose.data(), dx.data(), out.pose.data());
+    out.v += dx.segment<3>(6);
+    out.bg += dx.segment<3>(9);
+    out.ba += dx.segment<3>(12);
+    return out;
+  }
+};
+
+// The residuals both variants share: the frame's observations, and the IMU and the bias walk
+// from the reference (or the previous frame) to it.
+struct FrameTerms {
+  FrameTerms(const camera::Equirectangular& camera, const core::SE3& T_b_c,
+             const Eigen::Vector3d& g_w, const std::shared_ptr<const imu::Preintegrated>& imu,
+             const std::vector<PoseObservation>& observations, const PoseInertialOptions& options)
+      : visual(camera, T_b_c, observations, options.residual),
+        inertial(imu, g_w),
+        bias_walk(imu->bias_walk_covariance()),
+        visual_weight(1.0 / (options.visual_noise_px * options.visual_noise_px)) {}
+
+  PoseVisualProblem visual;
+  InertialCost inertial;
+  BiasWalkCost bias_walk;
+  double visual_weight;
 };
 
 template <int N>
@@ -62,23 +88,20 @@ class PoseInertialProblem {
                       const std::shared_ptr<const imu::Preintegrated>& reference_to_frame,
                       const std::vector<PoseObservation>& observations,
                       const PoseInertialOptions& options)
-      : visual_(camera, T_b_c, observations, options.residual),
-        inertial_(reference_to_frame, g_w),
-        bias_walk_(reference_to_frame->bias_walk_covariance()),
-        visual_weight_(1.0 / (options.visual_noise_px * options.visual_noise_px)),
+      : terms_(camera, T_b_c, g_w, reference_to_frame, observations, options),
         reference_(reference) {}
 
   Linearization Linearize(const FrameState& s, const std::vector<bool>& active, bool huber,
                           double delta) const {
     Linearization lin;
-    const PoseLinearization visual = visual_.Linearize(s.pose.data(), active, huber, delta);
+    const PoseLinearization visual = terms_.visual.Linearize(s.pose.data(), active, huber, delta);
     if (!std::isfinite(visual.cost)) {
       lin.cost = std::numeric_limits<double>::infinity();
       return lin;
     }
-    lin.H.topLeftCorner<6, 6>() = visual_weight_ * visual.H;
-    lin.g.head<6>() = visual_weight_ * visual.g;
-    lin.cost = visual_weight_ * visual.cost;
+    lin.H.topLeftCorner<6, 6>() = terms_.visual_weight * visual.H;
+    lin.g.head<6>() = terms_.visual_weight * visual.g;
+    lin.cost = terms_.visual_weight * visual.cost;
 
     Eigen::Matrix<double, 9, 1> r_inertial;
     Eigen::Matrix<double, 9, 7, Eigen::RowMajor> J_pose;
@@ -87,7 +110,7 @@ class PoseInertialProblem {
                                         reference_.bg.data(),   reference_.ba.data(),
                                         s.pose.data(),          s.v.data()};
     double* inertial_jacobians[6] = {nullptr, nullptr, nullptr, nullptr, J_pose.data(), J_v.data()};
-    if (!inertial_.Evaluate(inertial_blocks, r_inertial.data(), inertial_jacobians)) {
+    if (!terms_.inertial.Evaluate(inertial_blocks, r_inertial.data(), inertial_jacobians)) {
       lin.cost = std::numeric_limits<double>::infinity();
       return lin;
     }
@@ -103,7 +126,7 @@ class PoseInertialProblem {
     const double* walk_blocks[4] = {reference_.bg.data(), reference_.ba.data(), s.bg.data(),
                                     s.ba.data()};
     double* walk_jacobians[4] = {nullptr, nullptr, J_bg.data(), J_ba.data()};
-    bias_walk_.Evaluate(walk_blocks, r_walk.data(), walk_jacobians);
+    terms_.bias_walk.Evaluate(walk_blocks, r_walk.data(), walk_jacobians);
     Eigen::Matrix<double, 6, 6> J_b;  // columns: gyro bias, accel bias
     J_b.leftCols<3>() = J_bg;
     J_b.rightCols<3>() = J_ba;
@@ -113,26 +136,15 @@ class PoseInertialProblem {
     return lin;
   }
 
-  FrameState Retract(const FrameState& s, const Vector15d& dx) const {
-    FrameState out = s;
-    manifold_.Plus(s.pose.data(), dx.data(), out.pose.data());
-    out.v += dx.segment<3>(6);
-    out.bg += dx.segment<3>(9);
-    out.ba += dx.segment<3>(12);
-    return out;
-  }
+  FrameState Retract(const FrameState& s, const Vector15d& dx) const { return s.Plus(dx); }
 
   void Chi2(const FrameState& s, std::vector<double>* chi2) const {
-    visual_.Chi2(s.pose.data(), chi2);
+    terms_.visual.Chi2(s.pose.data(), chi2);
   }
 
  private:
-  PoseVisualProblem visual_;
-  InertialCost inertial_;
-  BiasWalkCost bias_walk_;
-  double visual_weight_;
+  FrameTerms terms_;
   FrameState reference_;
-  PoseManifold manifold_;
 };
 
 // The previous and the current frame of the frame-to-frame variant; tangent [i (15), j (15)].
@@ -172,24 +184,21 @@ class PoseInertialPairProblem {
                           const std::shared_ptr<const imu::Preintegrated>& previous_to_frame,
                           const std::vector<PoseObservation>& observations,
                           const PoseInertialOptions& options)
-      : visual_(camera, T_b_c, observations, options.residual),
-        inertial_(previous_to_frame, g_w),
-        bias_walk_(previous_to_frame->bias_walk_covariance()),
-        visual_weight_(1.0 / (options.visual_noise_px * options.visual_noise_px)),
+      : terms_(camera, T_b_c, g_w, previous_to_frame, observations, options),
         prior_state_(previous.state),
         prior_information_(previous.information) {}
 
   LinearizationN<30> Linearize(const PairState& s, const std::vector<bool>& active, bool huber,
                                double delta) const {
     LinearizationN<30> lin;
-    const PoseLinearization visual = visual_.Linearize(s.j.pose.data(), active, huber, delta);
+    const PoseLinearization visual = terms_.visual.Linearize(s.j.pose.data(), active, huber, delta);
     if (!std::isfinite(visual.cost)) {
       lin.cost = std::numeric_limits<double>::infinity();
       return lin;
     }
-    lin.H.block<6, 6>(15, 15) = visual_weight_ * visual.H;
-    lin.g.segment<6>(15) = visual_weight_ * visual.g;
-    lin.cost = visual_weight_ * visual.cost;
+    lin.H.block<6, 6>(15, 15) = terms_.visual_weight * visual.H;
+    lin.g.segment<6>(15) = terms_.visual_weight * visual.g;
+    lin.cost = terms_.visual_weight * visual.cost;
 
     Eigen::Matrix<double, 9, 1> r_inertial;
     Eigen::Matrix<double, 9, 7, Eigen::RowMajor> J_pose_i, J_pose_j;
@@ -198,7 +207,7 @@ class PoseInertialPairProblem {
                                         s.i.ba.data(),   s.j.pose.data(), s.j.v.data()};
     double* inertial_jacobians[6] = {J_pose_i.data(), J_v_i.data(),    J_bg_i.data(),
                                      J_ba_i.data(),   J_pose_j.data(), J_v_j.data()};
-    if (!inertial_.Evaluate(inertial_blocks, r_inertial.data(), inertial_jacobians)) {
+    if (!terms_.inertial.Evaluate(inertial_blocks, r_inertial.data(), inertial_jacobians)) {
       lin.cost = std::numeric_limits<double>::infinity();
       return lin;
     }
@@ -218,7 +227,7 @@ class PoseInertialPairProblem {
     Eigen::Matrix<double, 6, 3, Eigen::RowMajor> J_bg_wi, J_ba_wi, J_bg_wj, J_ba_wj;
     const double* walk_blocks[4] = {s.i.bg.data(), s.i.ba.data(), s.j.bg.data(), s.j.ba.data()};
     double* walk_jacobians[4] = {J_bg_wi.data(), J_ba_wi.data(), J_bg_wj.data(), J_ba_wj.data()};
-    bias_walk_.Evaluate(walk_blocks, r_walk.data(), walk_jacobians);
+    terms_.bias_walk.Evaluate(walk_blocks, r_walk.data(), walk_jacobians);
     Eigen::Matrix<double, 6, 12> J_walk;  // columns: bg_i, ba_i (9-14), bg_j, ba_j (24-29)
     J_walk << J_bg_wi, J_ba_wi, J_bg_wj, J_ba_wj;
     const Eigen::Matrix<double, 12, 12> H_walk = J_walk.transpose() * J_walk;
@@ -242,33 +251,17 @@ class PoseInertialPairProblem {
   }
 
   PairState Retract(const PairState& s, const Vector30d& dx) const {
-    PairState out = s;
-    out.i = RetractFrame(s.i, dx.head<15>());
-    out.j = RetractFrame(s.j, dx.tail<15>());
-    return out;
+    return PairState{s.i.Plus(dx.head<15>()), s.j.Plus(dx.tail<15>())};
   }
 
   void Chi2(const PairState& s, std::vector<double>* chi2) const {
-    visual_.Chi2(s.j.pose.data(), chi2);
+    terms_.visual.Chi2(s.j.pose.data(), chi2);
   }
 
  private:
-  FrameState RetractFrame(const FrameState& s, const Vector15d& dx) const {
-    FrameState out = s;
-    manifold_.Plus(s.pose.data(), dx.data(), out.pose.data());
-    out.v += dx.segment<3>(6);
-    out.bg += dx.segment<3>(9);
-    out.ba += dx.segment<3>(12);
-    return out;
-  }
-
-  PoseVisualProblem visual_;
-  InertialCost inertial_;
-  BiasWalkCost bias_walk_;
-  double visual_weight_;
+  FrameTerms terms_;
   FrameState prior_state_;
   Matrix15d prior_information_;
-  PoseManifold manifold_;
 };
 
 // The 4-round chi-square classification shared by both variants (OptimizePose's scheme):

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "pose_observations.h"
 #include "vi_test_scene.h"
 
 namespace panoair::optimize {
@@ -33,25 +34,7 @@ class PoseInertialTest : public ::testing::Test {
 
   // `count` points 3-10 m around the frame, seen with `noise_px` of pixel noise.
   std::vector<PoseObservation> Observations(int count, double noise_px, std::uint64_t seed) const {
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    std::normal_distribution<double> noise(0.0, noise_px);
-    const core::SE3 T_w_c = trajectory_.T_w_b(kTj) * T_b_c_;
-    std::vector<PoseObservation> observations;
-    while (static_cast<int>(observations.size()) < count) {
-      PoseObservation o;
-      o.p_w = T_w_c.translation() + (3.0 + 7.0 * unit(rng)) * RandomUnit(rng);
-      Eigen::Vector2d uv;
-      if (!camera_.Project(T_w_c.Inverse() * o.p_w, &uv)) continue;
-      uv += Eigen::Vector2d(noise(rng), noise(rng));
-      uv.x() = camera_.WrapU(uv.x());
-      uv.y() = std::clamp(uv.y(), 0.5, camera_.height() - 0.5);
-      o.obs.uv = uv;
-      o.obs.bearing_c = camera_.Unproject(uv);
-      o.obs.sigma = camera_.DistortionWeight(uv.y(), 0, kScaleFactor);
-      observations.push_back(o);
-    }
-    return observations;
+    return RandomObservations(camera_, trajectory_.T_w_b(kTj) * T_b_c_, count, noise_px, seed);
   }
 
   static InertialState Perturbed(const InertialState& s, std::uint64_t seed) {
