@@ -65,8 +65,6 @@ class InertialTracker {
   /// map.mutex() (shared).
   std::optional<optimize::InertialState> Predict(const map::Map& map, const Eigen::Vector3d& g_w,
                                                  FrameReference mode);
-  /// Predict chose the previous frame as the reference.
-  bool tracks_from_last_frame() const { return use_last_frame_; }
 
   /// Refines the current frame's state with the matched observations against the reference
   /// Predict chose: the newest keyframe's state held fixed (`reference`, read under the lock;
