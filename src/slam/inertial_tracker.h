@@ -96,6 +96,8 @@ class InertialTracker {
   /// Mean raw gyro reading over the image's exposure around t_ns (rad/s, bias not removed).
   std::optional<Eigen::Vector3d> MeanGyro(core::TimestampNs t_ns) const;
 
+  /// Whether the last Predict chose the previous frame as the reference (else the keyframe).
+  bool uses_last_frame() const { return use_last_frame_; }
   map::KeyframeId keyframe() const { return keyframe_; }
   bool has_preintegration() const { return from_keyframe_ != nullptr; }
   /// Forget the chain (a new map starts).
