@@ -316,6 +316,55 @@ void BM_ViLocalBundleAdjustment(benchmark::State& state) {
 }
 BENCHMARK(BM_ViLocalBundleAdjustment)->Unit(benchmark::kMillisecond);
 
+// The VI BA over every keyframe at the end of a run (inertial.init.final_ba_iterations): n
+// keyframes 0.5 s (1 m) apart along ViTrajectory, each seeing the landmarks within 15 m, so
+// that a landmark is seen by ~30 keyframes as in the panoramic flights, where the Schur
+// complement's cost grows with the square of that track length. Every keyframe but the first
+// perturbed (2 cm, 0.2 deg, 0.05 m/s), gravity estimated. Args: keyframes, threads.
+void BM_ViFullBASolve(benchmark::State& state, ceres::LinearSolverType solver) {
+  const int n = static_cast<int>(state.range(0));
+  optimize::testing::SceneOptions scene_options;
+  scene_options.visibility_radius = 15.0;
+  scene_options.seed = 11;
+  optimize::testing::ViScene vi =
+      optimize::testing::MakeViScene(kCamera, TestMount(), n, 0.5, 60 * n, scene_options);
+  std::mt19937_64 rng(12);
+  for (std::size_t k = 1; k < vi.ids.size(); ++k) {
+    optimize::testing::PerturbKeyframe(*vi.scene.map, vi.ids[k], 0.02, 0.2, rng);
+    vi.scene.map->mutable_keyframe(vi.ids[k])->inertial->v_w += 0.05 * RandomUnit(rng);
+  }
+  optimize::ViLocalBAOptions options;
+  options.window = n;
+  options.max_iterations = 6;
+  options.estimate_gravity = true;
+  options.linear_solver = solver;
+  options.num_threads = static_cast<int>(state.range(1));
+  const optimize::ViBAProblem gathered =
+      optimize::GatherViBAProblem(*vi.scene.map, vi.ids.back(), options);
+  optimize::BAStats stats;
+  for (auto _ : state) {
+    optimize::ViBAProblem problem = gathered;
+    optimize::SolveViBAProblem(kCamera, TestMount(), optimize::testing::kGravityW, options,
+                               &problem, &stats);
+    benchmark::DoNotOptimize(problem.visual.poses.data());
+  }
+  state.counters["landmarks"] = stats.landmarks;
+  state.counters["residuals"] = stats.residuals;
+  state.counters["final_cost"] = stats.final_cost;
+}
+BENCHMARK_CAPTURE(BM_ViFullBASolve, sparse_schur, ceres::SPARSE_SCHUR)
+    ->Args({100, 1})
+    ->Args({300, 1})
+    ->Args({300, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_ViFullBASolve, iterative_schur, ceres::ITERATIVE_SCHUR)
+    ->Args({100, 1})
+    ->Args({300, 1})
+    ->Args({300, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // Tracking against the last keyframe 50 ms before: n observations of MakePoseScene's kind
 // (0.5 px noise, 20 % gross outliers) around the frame's true pose on ViTrajectory, the
 // start 0.1 m / 1 deg and 0.2 m/s off (compare BM_PoseOnly/tangent).

@@ -9,6 +9,10 @@ packages=(
   nlohmann-json3-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libopencv-features2d-dev libopencv-dnn-dev libopencv-calib3d-dev libopencv-flann-dev
+  # Single-threaded OpenBLAS takes over libblas.so.3 from the generic ATLAS that Ceres pulls
+  # in: CHOLMOD's supernodal factorisation in the final VI BA is 22 % faster
+  # (BM_ViFullBASolve, docs/BENCHMARKS.md); single-threaded keeps --sequential reproducible.
+  libopenblas0-serial
 )
 
 missing=()

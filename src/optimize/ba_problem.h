@@ -38,6 +38,10 @@ struct BAStats {
 struct BAProblemOptions {
   camera::ResidualKind residual = camera::ResidualKind::kTangent;
   int max_iterations = 10;
+  /// Iterations of the first stage, with every observation, before the chi-square test drops
+  /// the outliers and the rest run on the inliers (SolveBAProblem); unset: half of
+  /// max_iterations.
+  std::optional<int> first_stage_iterations;
   double huber_delta = 2.447651936;  ///< sqrt(5.991)
   double chi2_threshold = 5.991;
   int num_threads = 1;

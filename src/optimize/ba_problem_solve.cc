@@ -3,6 +3,7 @@
 #include <ceres/ordered_groups.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
@@ -32,6 +33,20 @@ class AbortCallback : public ceres::IterationCallback {
  private:
   const std::atomic<bool>* abort_;
 };
+
+// Where a solve's time went (debug log): the large BAs are the ones worth tuning.
+void LogSummary(const char* stage, const ceres::Solver::Summary& summary) {
+  if (!spdlog::should_log(spdlog::level::debug)) return;
+  spdlog::debug(
+      "ba: {} {} iterations ({}), cost {:.4g} -> {:.4g}, {:.0f} ms: linear solver {:.0f}, "
+      "residuals {:.0f}, jacobians {:.0f}, preprocessor {:.0f}",
+      stage, summary.iterations.size(), ceres::TerminationTypeToString(summary.termination_type),
+      summary.initial_cost, summary.final_cost, 1e3 * summary.total_time_in_seconds,
+      1e3 * summary.linear_solver_time_in_seconds,
+      1e3 * summary.residual_evaluation_time_in_seconds,
+      1e3 * summary.jacobian_evaluation_time_in_seconds,
+      1e3 * summary.preprocessor_time_in_seconds);
+}
 
 }  // namespace
 
@@ -95,6 +110,10 @@ void SolveBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type =
       options.linear_solver.value_or(ChooseLinearSolver(stats->keyframes));
+  // For ITERATIVE_SCHUR (BM_ViFullBASolve compares it): conjugate gradients on the implicit
+  // Schur complement, preconditioned by its block diagonal (Agarwal et al., "Bundle
+  // Adjustment in the Large", ECCV 2010). The direct solvers ignore it.
+  solver_options.preconditioner_type = ceres::SCHUR_JACOBI;
   solver_options.num_threads = options.num_threads;
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
@@ -108,15 +127,18 @@ void SolveBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
   }
 
   // Two stages as ORB-SLAM2's LocalBundleAdjustment (Mur-Artal & Tardos 2017): half the
-  // iterations with every observation under Huber, then the observations failing the
-  // chi-square test leave and the rest of the iterations refine on the inliers (Huber kept as
-  // insurance; the map is only changed later, by ApplyBAProblem). A gross
+  // iterations (or first_stage_iterations) with every observation under Huber, then the
+  // observations failing the chi-square test leave and the rest of the iterations refine on the
+  // inliers (Huber kept as insurance; the map is only changed later, by ApplyBAProblem). A gross
   // outlier left in for all iterations keeps pulling its landmark (a two-view landmark
   // runs off towards infinity) and, with it, the poorly damped monocular scale gauge.
-  const int first_iterations = std::max(1, options.max_iterations / 2);
+  const int first_iterations =
+      std::clamp(options.first_stage_iterations.value_or(options.max_iterations / 2), 1,
+                 std::max(1, options.max_iterations));
   solver_options.max_num_iterations = first_iterations;
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &ceres_problem, &summary);
+  LogSummary("first stage", summary);
   stats->initial_cost = summary.initial_cost;
   stats->final_cost = summary.final_cost;
   problem->solved = summary.IsSolutionUsable();
@@ -134,6 +156,7 @@ void SolveBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
     if (excluded > 0 || summary.termination_type == ceres::NO_CONVERGENCE) {
       solver_options.max_num_iterations = second_iterations;
       ceres::Solve(solver_options, &ceres_problem, &summary);
+      LogSummary("second stage", summary);
       stats->final_cost = summary.final_cost;
       problem->solved = summary.IsSolutionUsable();
     }

@@ -20,6 +20,7 @@ BAProblemOptions VisualOptions(const ViLocalBAOptions& options) {
   BAProblemOptions visual;
   visual.residual = options.residual;
   visual.max_iterations = options.max_iterations;
+  visual.first_stage_iterations = options.first_stage_iterations;
   visual.huber_delta = options.huber_delta;
   visual.chi2_threshold = options.chi2_threshold;
   visual.num_threads = options.num_threads;

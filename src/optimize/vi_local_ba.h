@@ -43,6 +43,8 @@ struct ViLocalBAOptions {
   /// that a window cannot shift all its biases at no cost; 0: none. The velocity stays free.
   double edge_bias_prior_s = 0.0;
   int max_iterations = 10;
+  /// As BAProblemOptions::first_stage_iterations (unset: half of max_iterations).
+  std::optional<int> first_stage_iterations;
   double huber_delta = std::sqrt(5.991);  ///< sigma-weighted pixels, visual residuals only
   double chi2_threshold = 5.991;          ///< 2 dof 95 %: observations above are removed
   /// Standard deviation (level-0 pixels at the equator) of a keypoint's position, which

@@ -219,13 +219,14 @@ void System::RecordTransform(const MapTransform& transform) {
   }
 }
 
-optimize::BAStats System::FullViBundleAdjustment(int window, int iterations, int num_threads) {
+optimize::BAStats System::FullViBundleAdjustment(int window, int iterations, int num_threads,
+                                                 std::optional<int> first_stage_iterations) {
   const bool debug = spdlog::should_log(spdlog::level::debug);
   const double length_before = debug ? ChainLength(*map_) : 0;
   core::SO3 R_gravity;
-  const optimize::BAStats ba =
-      vi_initializer_->FullBundleAdjustment(*map_, camera_, g_w_, options_.mapping.ba.residual,
-                                            window, iterations, &R_gravity, num_threads);
+  const optimize::BAStats ba = vi_initializer_->FullBundleAdjustment(
+      *map_, camera_, g_w_, options_.mapping.ba.residual, window, iterations, &R_gravity,
+      num_threads, first_stage_iterations);
   // The BA's gravity correction turned the world: frame state follows as for a refinement.
   MapTransform tilt;
   tilt.R_new_old = R_gravity;
@@ -280,7 +281,10 @@ void System::Finish() {
                           ? 1
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::lock_guard frames(frame_mutex_);
-  stats_.final_vi_ba_keyframes = FullViBundleAdjustment(window, iterations, threads).keyframes;
+  stats_.final_vi_ba_keyframes =
+      FullViBundleAdjustment(window, iterations, threads,
+                             options_.inertial.init.final_ba_first_stage_iterations)
+          .keyframes;
   stats_.final_vi_ba_ms = MsSince(start);
   spdlog::info("run: final VI BA over {} keyframes in {:.0f} ms", window, stats_.final_vi_ba_ms);
 }

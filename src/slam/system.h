@@ -4,6 +4,7 @@
 #include <memory>
 #include <mutex>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "camera/equirectangular.h"
@@ -169,7 +170,8 @@ class System {
   void FollowMapTransform(const MapTransform& transform);
   /// The initialiser's full VI BA, and its gravity correction followed; with frame_mutex_
   /// held when tracking runs on another thread.
-  optimize::BAStats FullViBundleAdjustment(int window, int iterations, int num_threads);
+  optimize::BAStats FullViBundleAdjustment(int window, int iterations, int num_threads,
+                                           std::optional<int> first_stage_iterations = {});
 
   camera::Equirectangular camera_;
   core::SE3 T_b_c_;       ///< the mount the optimisation uses now

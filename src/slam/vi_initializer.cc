@@ -32,6 +32,9 @@ void ViInitializerOptions::Check() const {
   if (final_ba_iterations < 0) {
     throw std::invalid_argument("inertial.init.final_ba_iterations must be >= 0");
   }
+  if (final_ba_first_stage_iterations < 1) {
+    throw std::invalid_argument("inertial.init.final_ba_first_stage_iterations must be >= 1");
+  }
   if (full_ba_iterations < 1) {
     throw std::invalid_argument("inertial.full_ba_iterations must be >= 1");
   }
@@ -182,16 +185,15 @@ bool ViInitializer::PrepareRefinement(map::Map& map, const camera::Equirectangul
   return true;
 }
 
-optimize::BAStats ViInitializer::FullBundleAdjustment(map::Map& map,
-                                                      const camera::Equirectangular& camera,
-                                                      const Eigen::Vector3d& g_w,
-                                                      camera::ResidualKind residual, int window,
-                                                      int iterations, core::SO3* R_new_old,
-                                                      int num_threads) const {
+optimize::BAStats ViInitializer::FullBundleAdjustment(
+    map::Map& map, const camera::Equirectangular& camera, const Eigen::Vector3d& g_w,
+    camera::ResidualKind residual, int window, int iterations, core::SO3* R_new_old,
+    int num_threads, std::optional<int> first_stage_iterations) const {
   optimize::ViLocalBAOptions ba;
   ba.residual = residual;
   ba.window = window;
   ba.max_iterations = iterations;
+  ba.first_stage_iterations = first_stage_iterations;
   ba.estimate_gravity = options_.full_ba_gravity;
   ba.visual_noise_px = options_.visual_noise_px;
   ba.line_delay_s = line_delay_s_;

@@ -84,6 +84,11 @@ struct ViInitializerOptions {
   /// m, -0.07 to +0.31 %; seq04, seq05, seq13, seq17 and seq02 better too, for 3-38 s after the
   /// last frame (docs/BENCHMARKS.md, session 18).
   int final_ba_iterations = 50;
+  /// ...of which this many with every observation before the chi-square test drops the
+  /// outliers (optimize::BAProblemOptions::first_stage_iterations; the local BAs spend half).
+  /// Sequential, against 25: seq04 SE3 ATE 1.017 -> 0.910 m in 45 instead of 60 s, seq02 x0.8
+  /// 0.628 -> 0.635 m in 20 instead of 24 s (docs/BENCHMARKS.md, session 20).
+  int final_ba_first_stage_iterations = 10;
   /// The full VI BA estimates the gravity direction with the map (see
   /// optimize::ViLocalBAOptions::estimate_gravity).
   bool full_ba_gravity = true;
@@ -145,14 +150,16 @@ class ViInitializer {
   void Apply(const MapTransform& transform, map::Map* map);
 
   /// The VI BA over the newest `window` keyframes (full_ba_window after an Apply, every
-  /// keyframe at the end of a run), `iterations` long (locks itself). With full_ba_gravity it
+  /// keyframe at the end of a run), `iterations` long (`first_stage_iterations` of them before
+  /// the outlier test; unset: half) (locks itself). With full_ba_gravity it
   /// re-estimates the gravity direction and rotates the map so that gravity is g_w again;
   /// *R_new_old (when not null) receives that rotation, which the caller's world-frame state
   /// must follow.
   optimize::BAStats FullBundleAdjustment(map::Map& map, const camera::Equirectangular& camera,
                                          const Eigen::Vector3d& g_w, camera::ResidualKind residual,
                                          int window, int iterations, core::SO3* R_new_old,
-                                         int num_threads) const;
+                                         int num_threads,
+                                         std::optional<int> first_stage_iterations = {}) const;
 
   /// The visual-inertial phase has started (the map is imu_initialized()).
   bool initialized() const { return initialized_; }
