@@ -132,8 +132,8 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     final_ba_iterations: 50         # VI BA over every keyframe when the run ends (0: none): the
                                     # written trajectory is the joint optimum. seq11 SE3 ATE
                                     # 0.40-0.58 -> 0.03-0.25 m, 3-38 s more (BENCHMARKS, session 18)
-    final_ba_first_stage_iterations: 10  # ...of them with every observation, then the outliers
-                                    # go (local BAs: half); 25: seq04 sequential 1.017 m, 10: 0.910
+    final_ba_first_stage_iterations: 25  # ...of them with every observation, then the outliers
+                                    # go; 10: seq04 1.017 -> 0.910 m, seq11 0.057 -> 0.350 m
   ba:                               # VI local BA (paper Eq. 5)
     window: 10                      # keyframes optimised with velocity and biases
     max_fixed_keyframes: 200        # covisible keyframes held fixed

@@ -85,10 +85,11 @@ struct ViInitializerOptions {
   /// last frame (docs/BENCHMARKS.md, session 18).
   int final_ba_iterations = 50;
   /// ...of which this many with every observation before the chi-square test drops the
-  /// outliers (optimize::BAProblemOptions::first_stage_iterations; the local BAs spend half).
-  /// Sequential, against 25: seq04 SE3 ATE 1.017 -> 0.910 m in 45 instead of 60 s, seq02 x0.8
-  /// 0.628 -> 0.635 m in 20 instead of 24 s (docs/BENCHMARKS.md, session 20).
-  int final_ba_first_stage_iterations = 10;
+  /// outliers (optimize::BAProblemOptions::first_stage_iterations), as the local BAs: half.
+  /// Sequential, 10 instead: seq04 SE3 ATE 1.017 -> 0.910 m, but seq11 0.057 -> 0.350 m: the
+  /// map's scale moves slowly in this BA, and the second stage stopped too soon (Ceres'
+  /// function tolerance; docs/BENCHMARKS.md, session 20).
+  int final_ba_first_stage_iterations = 25;
   /// The full VI BA estimates the gravity direction with the map (see
   /// optimize::ViLocalBAOptions::estimate_gravity).
   bool full_ba_gravity = true;
