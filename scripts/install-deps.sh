@@ -10,7 +10,7 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libopencv-features2d-dev libopencv-dnn-dev libopencv-calib3d-dev libopencv-flann-dev
   # Single-threaded OpenBLAS takes over libblas.so.3 from the generic ATLAS that Ceres pulls
-  # in: CHOLMOD's supernodal factorisation in the final VI BA is 22 % faster
+  # in: the final VI BA (CHOLMOD's supernodal factorisation) takes 24 % less time
   # (BM_ViFullBASolve, docs/BENCHMARKS.md); single-threaded keeps --sequential reproducible.
   libopenblas0-serial
 )
