@@ -279,10 +279,10 @@ optimize::testing::ViScene MakeViBAScene() {
   return vi;
 }
 
-// The lock-free solve alone (compare BM_LocalBASolve/dense_schur).
-void BM_ViLocalBASolve(benchmark::State& state) {
-  const optimize::testing::ViScene vi = MakeViBAScene();
-  const optimize::ViLocalBAOptions options;
+// Times SolveViBAProblem (the lock-free solve) on fresh copies of the problem gathered from
+// vi's map around its newest keyframe; returns the last solve's statistics.
+optimize::BAStats TimeViBASolve(benchmark::State& state, const optimize::testing::ViScene& vi,
+                                const optimize::ViLocalBAOptions& options) {
   const optimize::ViBAProblem gathered =
       optimize::GatherViBAProblem(*vi.scene.map, vi.ids.back(), options);
   optimize::BAStats stats;
@@ -292,6 +292,13 @@ void BM_ViLocalBASolve(benchmark::State& state) {
                                &problem, &stats);
     benchmark::DoNotOptimize(problem.visual.poses.data());
   }
+  return stats;
+}
+
+// The lock-free solve alone (compare BM_LocalBASolve/dense_schur).
+void BM_ViLocalBASolve(benchmark::State& state) {
+  const optimize::testing::ViScene vi = MakeViBAScene();
+  const optimize::BAStats stats = TimeViBASolve(state, vi, optimize::ViLocalBAOptions{});
   state.counters["keyframes"] = stats.keyframes;
   state.counters["landmarks"] = stats.landmarks;
   state.counters["residuals"] = stats.residuals;
@@ -339,15 +346,7 @@ void BM_ViFullBASolve(benchmark::State& state, ceres::LinearSolverType solver) {
   options.estimate_gravity = true;
   options.linear_solver = solver;
   options.num_threads = static_cast<int>(state.range(1));
-  const optimize::ViBAProblem gathered =
-      optimize::GatherViBAProblem(*vi.scene.map, vi.ids.back(), options);
-  optimize::BAStats stats;
-  for (auto _ : state) {
-    optimize::ViBAProblem problem = gathered;
-    optimize::SolveViBAProblem(kCamera, TestMount(), optimize::testing::kGravityW, options,
-                               &problem, &stats);
-    benchmark::DoNotOptimize(problem.visual.poses.data());
-  }
+  const optimize::BAStats stats = TimeViBASolve(state, vi, options);
   state.counters["landmarks"] = stats.landmarks;
   state.counters["residuals"] = stats.residuals;
   state.counters["final_cost"] = stats.final_cost;
