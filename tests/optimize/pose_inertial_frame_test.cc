@@ -23,13 +23,7 @@ class PoseInertialFrameTest : public ::testing::Test {
   const core::SE3 T_b_c_ = TestMount();
   const ViTrajectory trajectory_;
 
-  InertialState TrueState(double t) const {
-    InertialState s;
-    s.T_w_b = trajectory_.T_w_b(t);
-    s.v_w = trajectory_.v_w(t);
-    s.bias = TrueBias();
-    return s;
-  }
+  InertialState TrueState(double t) const { return TrueInertialState(trajectory_, t); }
 
   // Noise-free IMU with the true biases from t_i to t_j, linearised at zero.
   std::shared_ptr<const imu::Preintegrated> Imu(double t_i, double t_j) const {

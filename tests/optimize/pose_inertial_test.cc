@@ -24,13 +24,7 @@ class PoseInertialTest : public ::testing::Test {
   const std::shared_ptr<const imu::Preintegrated> preintegrated_ =
       Preintegrate(trajectory_, kTi, kTj, TrueBias(), {});
 
-  InertialState TrueState(double t) const {
-    InertialState s;
-    s.T_w_b = trajectory_.T_w_b(t);
-    s.v_w = trajectory_.v_w(t);
-    s.bias = TrueBias();
-    return s;
-  }
+  InertialState TrueState(double t) const { return TrueInertialState(trajectory_, t); }
 
   // `count` points 3-10 m around the frame, seen with `noise_px` of pixel noise.
   std::vector<PoseObservation> Observations(int count, double noise_px, std::uint64_t seed) const {

@@ -19,6 +19,7 @@
 #include "imu/preintegrate_samples.h"
 #include "imu/preintegration.h"
 #include "imu/strapdown.h"
+#include "optimize/pose_inertial.h"
 
 namespace panoair::optimize::testing {
 
@@ -93,6 +94,15 @@ inline imu::ImuBias TrueBias() {
   b.gyro = Eigen::Vector3d(0.004, -0.003, 0.002);
   b.accel = Eigen::Vector3d(0.05, -0.04, 0.03);
   return b;
+}
+
+/// The trajectory's true state at time t, with the biases of TrueBias.
+inline InertialState TrueInertialState(const ViTrajectory& trajectory, double t) {
+  InertialState s;
+  s.T_w_b = trajectory.T_w_b(t);
+  s.v_w = trajectory.v_w(t);
+  s.bias = TrueBias();
+  return s;
 }
 
 struct ViScene {
