@@ -132,8 +132,10 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     final_ba_iterations: 50         # VI BA over every keyframe when the run ends (0: none): the
                                     # written trajectory is the joint optimum. seq11 SE3 ATE
                                     # 0.40-0.58 -> 0.03-0.25 m, 3-38 s more (BENCHMARKS, session 18)
-    final_ba_first_stage_iterations: 25  # ...of them with every observation, then the outliers
-                                    # go; 10: seq04 1.017 -> 0.910 m, seq11 0.057 -> 0.350 m
+    final_ba_first_stage_iterations: 10  # ...of them with every observation, then the outliers
+                                    # go (the local BAs: half)
+    final_ba_keeps_trust_region: true  # ...and the rest go on from the first stage's LM damping:
+                                    # restarted, 10 left seq11 at 0.35 m (25: 0.06; kept: 0.06)
   ba:                               # VI local BA (paper Eq. 5)
     window: 10                      # keyframes optimised with velocity and biases
     max_fixed_keyframes: 200        # covisible keyframes held fixed

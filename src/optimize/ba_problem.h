@@ -42,6 +42,13 @@ struct BAProblemOptions {
   /// the outliers and the rest run on the inliers (SolveBAProblem); unset: half of
   /// max_iterations.
   std::optional<int> first_stage_iterations;
+  /// The second stage starts from the trust-region radius (Levenberg-Marquardt's inverse
+  /// damping) the first ended with, instead of Ceres' default: restarted, its first steps are
+  /// damped as for a cold start, and a function-tolerance stop can end it while a weak mode
+  /// (the scale of a VI map) is still moving. Final VI BA on seq04: 46 -> 39 iterations, the
+  /// same cost; with a 10-iteration first stage seq11 keeps 0.056 m (restarted: 0.350 m;
+  /// docs/BENCHMARKS.md, session 21).
+  bool second_stage_keeps_trust_region = false;
   double huber_delta = 2.447651936;  ///< sqrt(5.991)
   double chi2_threshold = 5.991;
   int num_threads = 1;

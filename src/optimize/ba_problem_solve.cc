@@ -155,6 +155,10 @@ void SolveBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
     }
     if (excluded > 0 || summary.termination_type == ceres::NO_CONVERGENCE) {
       solver_options.max_num_iterations = second_iterations;
+      if (options.second_stage_keeps_trust_region && !summary.iterations.empty()) {
+        solver_options.initial_trust_region_radius = std::min(
+            summary.iterations.back().trust_region_radius, solver_options.max_trust_region_radius);
+      }
       ceres::Solve(solver_options, &ceres_problem, &summary);
       LogSummary("second stage", summary);
       stats->final_cost = summary.final_cost;

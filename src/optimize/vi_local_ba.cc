@@ -21,6 +21,7 @@ BAProblemOptions VisualOptions(const ViLocalBAOptions& options) {
   visual.residual = options.residual;
   visual.max_iterations = options.max_iterations;
   visual.first_stage_iterations = options.first_stage_iterations;
+  visual.second_stage_keeps_trust_region = options.second_stage_keeps_trust_region;
   visual.huber_delta = options.huber_delta;
   visual.chi2_threshold = options.chi2_threshold;
   visual.num_threads = options.num_threads;

@@ -45,6 +45,8 @@ struct ViLocalBAOptions {
   int max_iterations = 10;
   /// As BAProblemOptions::first_stage_iterations (unset: half of max_iterations).
   std::optional<int> first_stage_iterations;
+  /// As BAProblemOptions::second_stage_keeps_trust_region.
+  bool second_stage_keeps_trust_region = false;
   double huber_delta = std::sqrt(5.991);  ///< sigma-weighted pixels, visual residuals only
   double chi2_threshold = 5.991;          ///< 2 dof 95 %: observations above are removed
   /// Standard deviation (level-0 pixels at the equator) of a keypoint's position, which

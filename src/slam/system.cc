@@ -157,10 +157,10 @@ void System::RunInertialUpdate(bool concurrent) {
   } else if (last && !vi_initializer_->initialized() && stats_.imu_init_attempts > attempts) {
     spdlog::debug(
         "run: IMU init attempt {} at {:.2f} s: {}, scale {:.4f} (sigma {:.2f} %), gravity sigma "
-        "{:.2f} deg, excitation {:.3f} m/s^2",
+        "{:.2f} deg, excitation {:.3f} m/s^2, linear guess {:.4f}, {} iterations",
         stats_.imu_init_attempts, NewestRecordTimeS(), optimize::ToString(last->status),
         last->scale, 100 * last->scale_sigma, last->gravity_sigma_rad * 180.0 / M_PI,
-        last->acceleration_excitation);
+        last->acceleration_excitation, last->linear_scale, last->iterations);
   }
   if (transform) {
     {
@@ -220,13 +220,13 @@ void System::RecordTransform(const MapTransform& transform) {
 }
 
 optimize::BAStats System::FullViBundleAdjustment(int window, int iterations, int num_threads,
-                                                 std::optional<int> first_stage_iterations) {
+                                                 const FullBAStages& stages) {
   const bool debug = spdlog::should_log(spdlog::level::debug);
   const double length_before = debug ? ChainLength(*map_) : 0;
   core::SO3 R_gravity;
-  const optimize::BAStats ba = vi_initializer_->FullBundleAdjustment(
-      *map_, camera_, g_w_, options_.mapping.ba.residual, window, iterations, &R_gravity,
-      num_threads, first_stage_iterations);
+  const optimize::BAStats ba =
+      vi_initializer_->FullBundleAdjustment(*map_, camera_, g_w_, options_.mapping.ba.residual,
+                                            window, iterations, &R_gravity, num_threads, stages);
   // The BA's gravity correction turned the world: frame state follows as for a refinement.
   MapTransform tilt;
   tilt.R_new_old = R_gravity;
@@ -281,10 +281,11 @@ void System::Finish() {
                           ? 1
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::lock_guard frames(frame_mutex_);
+  FullBAStages stages;
+  stages.first_stage_iterations = options_.inertial.init.final_ba_first_stage_iterations;
+  stages.second_stage_keeps_trust_region = options_.inertial.init.final_ba_keeps_trust_region;
   stats_.final_vi_ba_keyframes =
-      FullViBundleAdjustment(window, iterations, threads,
-                             options_.inertial.init.final_ba_first_stage_iterations)
-          .keyframes;
+      FullViBundleAdjustment(window, iterations, threads, stages).keyframes;
   stats_.final_vi_ba_ms = MsSince(start);
   spdlog::info("run: final VI BA over {} keyframes in {:.0f} ms", window, stats_.final_vi_ba_ms);
 }

@@ -171,7 +171,7 @@ class System {
   /// The initialiser's full VI BA, and its gravity correction followed; with frame_mutex_
   /// held when tracking runs on another thread.
   optimize::BAStats FullViBundleAdjustment(int window, int iterations, int num_threads,
-                                           std::optional<int> first_stage_iterations = {});
+                                           const FullBAStages& stages = {});
 
   camera::Equirectangular camera_;
   core::SE3 T_b_c_;       ///< the mount the optimisation uses now

@@ -188,12 +188,13 @@ bool ViInitializer::PrepareRefinement(map::Map& map, const camera::Equirectangul
 optimize::BAStats ViInitializer::FullBundleAdjustment(
     map::Map& map, const camera::Equirectangular& camera, const Eigen::Vector3d& g_w,
     camera::ResidualKind residual, int window, int iterations, core::SO3* R_new_old,
-    int num_threads, std::optional<int> first_stage_iterations) const {
+    int num_threads, const FullBAStages& stages) const {
   optimize::ViLocalBAOptions ba;
   ba.residual = residual;
   ba.window = window;
   ba.max_iterations = iterations;
-  ba.first_stage_iterations = first_stage_iterations;
+  ba.first_stage_iterations = stages.first_stage_iterations;
+  ba.second_stage_keeps_trust_region = stages.second_stage_keeps_trust_region;
   ba.estimate_gravity = options_.full_ba_gravity;
   ba.visual_noise_px = options_.visual_noise_px;
   ba.line_delay_s = line_delay_s_;

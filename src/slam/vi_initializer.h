@@ -15,6 +15,13 @@ namespace panoair::slam {
 /// et al., T-RO 2021, Sec. V-B): the inertial-only MAP estimate once the map spans
 /// solver.min_duration_s and solver.min_keyframes, retried on every later keyframe until it
 /// succeeds; then refinements with the VI BA between them, after refine_after_s seconds of map.
+/// How a full VI BA splits its iterations around the outlier test (the fields of
+/// optimize::BAProblemOptions of the same names).
+struct FullBAStages {
+  std::optional<int> first_stage_iterations;  ///< unset: half of the iterations
+  bool second_stage_keeps_trust_region = false;
+};
+
 struct ViInitializerOptions {
   /// The inertial-only estimate; its max_scale_sigma gates the provisional metric map.
   /// The keyframe positions of a young visual map are 1-4 cm off (measured on short_loop):
@@ -85,11 +92,14 @@ struct ViInitializerOptions {
   /// last frame (docs/BENCHMARKS.md, session 18).
   int final_ba_iterations = 50;
   /// ...of which this many with every observation before the chi-square test drops the
-  /// outliers (optimize::BAProblemOptions::first_stage_iterations), as the local BAs: half.
-  /// Sequential, 10 instead: seq04 SE3 ATE 1.017 -> 0.910 m, but seq11 0.057 -> 0.350 m: the
-  /// map's scale moves slowly in this BA, and the second stage stopped too soon (Ceres'
-  /// function tolerance; docs/BENCHMARKS.md, session 20).
-  int final_ba_first_stage_iterations = 25;
+  /// outliers (optimize::BAProblemOptions::first_stage_iterations); the local BAs take half.
+  int final_ba_first_stage_iterations = 10;
+  /// ...and the second stage goes on from the first's Levenberg-Marquardt damping
+  /// (optimize::BAProblemOptions::second_stage_keeps_trust_region). Restarted, a 10-iteration
+  /// first stage left seq11 at 0.350 m (the second stopped on Ceres' function tolerance while
+  /// the scale still moved; 25: 0.057 m); carried on, 10 give seq11 0.056 m and seq04 1.012 m
+  /// (25 restarted: 1.017 m) in 30 % less time (sequential; docs/BENCHMARKS.md, session 21).
+  bool final_ba_keeps_trust_region = true;
   /// The full VI BA estimates the gravity direction with the map (see
   /// optimize::ViLocalBAOptions::estimate_gravity).
   bool full_ba_gravity = true;
@@ -151,16 +161,15 @@ class ViInitializer {
   void Apply(const MapTransform& transform, map::Map* map);
 
   /// The VI BA over the newest `window` keyframes (full_ba_window after an Apply, every
-  /// keyframe at the end of a run), `iterations` long (`first_stage_iterations` of them before
-  /// the outlier test; unset: half) (locks itself). With full_ba_gravity it
+  /// keyframe at the end of a run), `iterations` long, split into two stages by `stages`
+  /// (locks itself). With full_ba_gravity it
   /// re-estimates the gravity direction and rotates the map so that gravity is g_w again;
   /// *R_new_old (when not null) receives that rotation, which the caller's world-frame state
   /// must follow.
   optimize::BAStats FullBundleAdjustment(map::Map& map, const camera::Equirectangular& camera,
                                          const Eigen::Vector3d& g_w, camera::ResidualKind residual,
                                          int window, int iterations, core::SO3* R_new_old,
-                                         int num_threads,
-                                         std::optional<int> first_stage_iterations = {}) const;
+                                         int num_threads, const FullBAStages& stages = {}) const;
 
   /// The visual-inertial phase has started (the map is imu_initialized()).
   bool initialized() const { return initialized_; }
