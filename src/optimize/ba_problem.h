@@ -31,6 +31,7 @@ struct BAStats {
   int outliers_removed = 0;  ///< observations erased from the map
   int landmarks_erased = 0;  ///< landmarks left with fewer than 2 observations, so erased
   double initial_cost = 0, final_cost = 0;
+  int iterations = 0;  ///< Levenberg-Marquardt steps tried, both stages (accepted or not)
   double solve_ms = 0;
 };
 

@@ -141,6 +141,7 @@ void SolveBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
   LogSummary("first stage", summary);
   stats->initial_cost = summary.initial_cost;
   stats->final_cost = summary.final_cost;
+  stats->iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
   problem->solved = summary.IsSolutionUsable();
   const int second_iterations = options.max_iterations - first_iterations;
   const bool aborted = options.abort != nullptr && options.abort->load();
@@ -162,6 +163,7 @@ void SolveBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
       ceres::Solve(solver_options, &ceres_problem, &summary);
       LogSummary("second stage", summary);
       stats->final_cost = summary.final_cost;
+      stats->iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
       problem->solved = summary.IsSolutionUsable();
     }
   }

@@ -482,6 +482,67 @@ TEST_F(ViLocalBATest, AbortFlagStopsTheSolveAndKeepsTheMapConsistent) {
   EXPECT_GT(after.position_m, 1e-3);  // far from the converged 5e-4
 }
 
+// Scales the map about its first keyframe (poses, velocities, landmarks), which the full BA
+// holds fixed: a visual map whose scale is off by `scale`, with the truth still the optimum.
+void ScaleAboutFirstKeyframe(map::Map& map, double scale) {
+  const Eigen::Vector3d p0 = map.keyframe(map.first_keyframe())->T_w_b.translation();
+  for (const auto& [id, kf] : map.keyframes()) {
+    map::Keyframe* k = map.mutable_keyframe(id);
+    k->T_w_b = core::SE3(k->T_w_b.so3(), p0 + scale * (k->T_w_b.translation() - p0));
+    if (k->inertial) k->inertial->v_w *= scale;
+  }
+  for (const auto& [id, lm] : map.landmarks()) {
+    map.mutable_landmark(id)->p_w = p0 + scale * (lm->p_w - p0);
+  }
+}
+
+// The final VI BA's second stage (after the outliers leave) either restarts Ceres' trust
+// region or keeps the one the first stage ended with. The map starts 3 % too large, the
+// weak mode that only the IMU's accelerations move; restarted, the second stage damps its
+// first steps as for a cold start again. Measured (first stage 4 iterations): converged in 9
+// steps kept against 11 restarted, to the same cost; with 2 steps left, kept is at the
+// converged cost and restarted 0.9 above it.
+TEST_F(ViLocalBATest, SecondStageKeepsTheTrustRegion) {
+  struct Result {
+    BAStats stats;
+    StateErrors errors;
+  };
+  auto solve = [&](bool keep, int max_iterations) {
+    SceneOptions scene_options;
+    scene_options.outlier_ratio = 0.03;  // so that the second stage runs
+    ViScene vi = Make(scene_options);
+    const std::vector<map::KeyframeId> free(vi.ids.begin() + 1, vi.ids.end());
+    std::vector<map::LandmarkId> landmarks;
+    for (const auto& [id, lm] : vi.scene.map->landmarks()) landmarks.push_back(id);
+    ScaleAboutFirstKeyframe(*vi.scene.map, 1.03);
+    ViLocalBAOptions options;
+    options.window = 50;  // every keyframe, the first one's state held: the final BA's shape
+    options.max_iterations = max_iterations;
+    options.first_stage_iterations = 4;
+    options.second_stage_keeps_trust_region = keep;
+    Result r;
+    r.stats =
+        ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, options);
+    r.errors = ErrorsOf(vi, free, landmarks);
+    return r;
+  };
+  const Result restarted = solve(false, 40), kept = solve(true, 40);
+  RecordProperty("restarted_iterations", restarted.stats.iterations);
+  RecordProperty("kept_iterations", kept.stats.iterations);
+  ASSERT_GT(restarted.stats.outliers_removed, 0) << "no second stage: no test";
+  // Both converge (well inside the 40), to the same minimum...
+  EXPECT_LT(restarted.stats.iterations, 40);
+  EXPECT_NEAR(kept.stats.final_cost, restarted.stats.final_cost, 1e-6 * restarted.stats.final_cost);
+  EXPECT_NEAR(kept.errors.position_m, restarted.errors.position_m, 1e-3);
+  EXPECT_NEAR(kept.errors.velocity_mps, restarted.errors.velocity_mps, 1e-3);
+  // ...the kept trust region in fewer steps,
+  EXPECT_LT(kept.stats.iterations, restarted.stats.iterations);
+  // and on a budget two steps into the second stage it is already there.
+  const Result restarted_short = solve(false, 6), kept_short = solve(true, 6);
+  EXPECT_NEAR(kept_short.stats.final_cost, kept.stats.final_cost, 1e-4 * kept.stats.final_cost);
+  EXPECT_GT(restarted_short.stats.final_cost - kept.stats.final_cost, 1e-4 * kept.stats.final_cost);
+}
+
 TEST_F(ViLocalBATest, RunsAreBitIdentical) {
   SceneOptions scene_options;
   scene_options.outlier_ratio = 0.02;
