@@ -377,7 +377,12 @@ bool LinearGuess(std::span<const InertialInitKeyframe> keyframes, const imu::Imu
   const Eigen::Vector3d g = x.segment<3>(3 * n);
   *linear_scale = s;
   *linear_gravity_norm = g.norm();
-  if (!std::isfinite(s) || !(s > 0.0) || !g.allFinite() || g.norm() < 1e-6) return false;
+  // A (near-)singular system, as at constant velocity, gives a scale of any size: outside the
+  // options' range the solver starts from ORB-SLAM3's guess instead.
+  if (!std::isfinite(s) || !(s >= options.min_scale && s <= options.max_scale) || !g.allFinite() ||
+      g.norm() < 1e-6) {
+    return false;
+  }
   state->log_s = std::log(s);
   state->R_wg0 = GravityRotation(g);
   state->u.resize(n);
@@ -505,7 +510,11 @@ InertialInitResult Solve(std::span<const InertialInitKeyframe> keyframes, State 
   // Sparse: with offsets the unknowns are 6 per keyframe, and a refinement of a 75 s map solves
   // over a few hundred keyframes (each residual touches two keyframes and the shared blocks).
   solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  // Dogleg: from the linear guess, which sits at a fraction of the optimum's scale (its
+  // positions' noise attenuates it), Levenberg-Marquardt climbed log s about 1.5 % per
+  // iteration and often ran out of its 200 (seq04, seq11); dogleg reaches the same optima
+  // 2-15x faster (docs/BENCHMARKS.md, session 22).
+  solver_options.trust_region_strategy_type = ceres::DOGLEG;
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.num_threads = 1;
   solver_options.function_tolerance = 1e-12;

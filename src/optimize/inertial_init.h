@@ -165,7 +165,7 @@ struct InertialInitResult {
 ///
 /// each whitened by the preintegration's covariance; d_k is keyframe k's metric position offset
 /// with the prior d_k / visual_position_sigma_m (model_position_offsets; otherwise d = 0 and that
-/// noise is added to each interval's covariance). Ceres Levenberg-Marquardt, one thread,
+/// noise is added to each interval's covariance). Ceres' dogleg trust region, one thread,
 /// deterministic.
 ///
 /// Starting point, closed form: the gyro bias from the rotation residuals alone (Gauss-Newton,

@@ -10,6 +10,7 @@
 
 #include "map/map.h"
 #include "optimize/imu_trajectory_util.h"
+#include "optimize/inertial_init_lever_arm.h"
 
 namespace panoair::optimize {
 namespace {
@@ -224,6 +225,39 @@ TEST(InertialInit, PositionOffsetsStateAnHonestScaleSigmaThatShrinksWithDenserKe
   }
   EXPECT_LT(median_sigma[1][1], 0.9 * median_sigma[1][0]);
   EXPECT_GT(median_sigma[0][1], median_sigma[0][0]);
+}
+
+// A monocular map's keyframes are camera centres; the IMU sits t_b_c away in the body. Solved
+// as if they were the IMU's, the turning lever arm biases the scale; the fixed point of
+// InitializeInertialWithLeverArm (positions moved by the lever arm at the last pass's scale)
+// removes the bias.
+TEST(InertialInit, LeverArmPassesRemoveTheCameraOffsetsBias) {
+  const Eigen::Vector3d t_b_c(0.06, 0.02, -0.30);  // m, camera centre in the body
+  VisualWorld visual;
+  visual.scale = 0.05;
+  ImuSynthesis imu;
+  imu.bias = TrueBias();
+  InitScene scene = MakeInitScene(UavTrajectory{}, 3.0, 0.2, imu, visual);
+  for (InertialInitKeyframe& kf : scene.keyframes) {
+    kf.T_w_b =
+        core::SE3(kf.T_w_b.so3(), kf.T_w_b.translation() + visual.scale * (kf.T_w_b.so3() * t_b_c));
+  }
+  InertialInitOptions options;
+  const InertialInitResult plain = InitializeInertial(scene.keyframes, options);
+  const InertialInitResult with_arm =
+      InitializeInertialWithLeverArm(scene.keyframes, t_b_c, options);
+  const Errors e_plain = Evaluate(plain, scene, visual, imu.bias);
+  const Errors e_arm = Evaluate(with_arm, scene, visual, imu.bias);
+  SCOPED_TRACE("plain: " + Describe(plain, e_plain));
+  SCOPED_TRACE("with the lever arm: " + Describe(with_arm, e_arm));
+  // Measured: scale 1.3 % -> 0.14 %, gravity 0.85 -> 0.08 deg, accel bias 0.20 -> 0.01 m/s^2.
+  ASSERT_TRUE(with_arm.success);
+  EXPECT_LT(e_arm.scale, 0.005);
+  EXPECT_LT(e_arm.gravity_rad, 0.2 * kDeg);
+  EXPECT_LT(e_arm.accel_bias, 0.03);
+  // Without the passes the offset shows: the test has something to remove.
+  EXPECT_GT(e_plain.gravity_rad, 4.0 * e_arm.gravity_rad);
+  EXPECT_GT(plain.normalized_cost, 5.0 * with_arm.normalized_cost);
 }
 
 TEST(InertialInit, HoverIsRejectedForLackOfExcitation) {
