@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -120,6 +121,28 @@ TEST(ScenarioTest, DurationScaleKeepsTheSpeed) {
   const Trajectory traj = BuildScenarioTrajectory(s);
   EXPECT_NEAR(traj.Length() / 20.0, 5.0, 0.25);
   EXPECT_LT((traj.Evaluate(0.0).p_w - traj.Evaluate(20.0).p_w).norm(), 0.5) << "revisits start";
+}
+
+// scenarios/test/aggressive_yaw.yaml is the fastest rotation the project flies: its comment
+// and scenarios/README.md promise yaw rates past 200 deg/s (issue 5 quotes 150) with a
+// rolling shutter, on a 300 m loop.
+TEST(ScenarioTest, AggressiveYawFlightTurnsFasterThan200DegreesPerSecond) {
+  const Scenario s = LoadScenario(kScenarios / "test" / "aggressive_yaw.yaml");
+  EXPECT_EQ(s.render.shutter, "rolling");
+  const Trajectory traj = BuildScenarioTrajectory(s);
+  EXPECT_NEAR(traj.Length() / 300.0, 1.0, 0.05);
+  EXPECT_EQ(traj.yaw_bursts().size(), 6u);
+  double fastest_deg_s = 0.0, seconds_above_150 = 0.0;
+  const double dt = 0.001;
+  for (double t = 0.0; t <= traj.duration_s(); t += dt) {
+    const double rate_deg_s = traj.Evaluate(t).omega_b.norm() * 180.0 / M_PI;
+    fastest_deg_s = std::max(fastest_deg_s, rate_deg_s);
+    if (rate_deg_s > 150.0) seconds_above_150 += dt;
+  }
+  RecordProperty("fastest_deg_s", std::to_string(fastest_deg_s));
+  RecordProperty("seconds_above_150_deg_s", std::to_string(seconds_above_150));
+  EXPECT_GT(fastest_deg_s, 200.0);
+  EXPECT_GT(seconds_above_150, 3.0);
 }
 
 TEST(ScenarioTest, SeedDefaultsToTheScenarioAndCanBeReplaced) {
