@@ -13,5 +13,6 @@ void AddDeadReckonCommand(CLI::App& root);
 void AddImuFitCommand(CLI::App& root);
 void AddRunCommand(CLI::App& root);
 void AddTruthBaCommand(CLI::App& root);
+void AddTableCommand(CLI::App& root);
 
 }  // namespace panoair::app

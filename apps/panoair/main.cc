@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   panoair::app::AddImuFitCommand(root);
   panoair::app::AddTruthBaCommand(root);
   panoair::app::AddRunCommand(root);
+  panoair::app::AddTableCommand(root);
 
   try {
     root.parse(argc, argv);
