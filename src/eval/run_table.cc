@@ -113,6 +113,25 @@ std::string GroupTitle(const RunGroup& group) {
 
 nlohmann::json OrNull(double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); }
 
+// The "the IMU must only help": for a visual-inertial group, how many of its runs have
+// an SE3 ATE below the median Sim3 ATE of the monocular runs of the same sequence and stride.
+std::string BelowMonocular(const RunGroup& g, const std::vector<RunGroup>& groups) {
+  if (!g.runs.front().metric()) return "-";
+  for (const RunGroup& mono : groups) {
+    if (mono.runs.front().metric() || mono.sequence != g.sequence || mono.stride != g.stride) {
+      continue;
+    }
+    const double reference =
+        MedianOfKnown(Collect(mono, [](const auto& r) { return r.ate_sim3_m; }));
+    if (std::isnan(reference)) return "-";
+    int below = 0;
+    for (const RunMeasurement& r : g.runs) below += r.ate_se3_m < reference ? 1 : 0;
+    return fmt::format("{} of {} (monocular {:.3f}, {} runs)", below, g.runs.size(), reference,
+                       mono.runs.size());
+  }
+  return "-";
+}
+
 }  // namespace
 
 double RunMeasurement::coverage() const {
@@ -231,10 +250,10 @@ std::string FormatRunTables(const std::vector<RunGroup>& groups, double aim_frac
   }
   text += fmt::format(
       "| flight | runs | success | ATE (m), range (median) | under {} of the path | size error "
-      "| Sim3 ATE (m) | metric after (s) | frames/s | extraction / tracking ms per frame | "
-      "mapping ms per keyframe | MiB |\n",
+      "| Sim3 ATE (m) | below the monocular median | metric after (s) | frames/s | extraction / "
+      "tracking ms per frame | mapping ms per keyframe | MiB |\n",
       aim);
-  text += "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  text += "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const RunGroup& g : groups) {
     int success = 0, under = 0;
     for (const RunMeasurement& r : g.runs) {
@@ -248,13 +267,13 @@ std::string FormatRunTables(const std::vector<RunGroup>& groups, double aim_frac
     }
     const double path_m = MedianOfKnown(Collect(g, [](const auto& r) { return r.path_length_m; }));
     text += fmt::format(
-        "| {}, {:.0f} m | {} | {} of {} | {} | {} of {} | {} | {} | {} | {} | {:.1f} / {:.1f} | "
-        "{:.0f} | {:.0f} |\n",
+        "| {}, {:.0f} m | {} | {} of {} | {} | {} of {} | {} | {} | {} | {} | {} | {:.1f} / {:.1f} "
+        "| {:.0f} | {:.0f} |\n",
         GroupTitle(g), path_m, g.runs.size(), success, g.runs.size(),
         Range(Collect(g, [](const auto& r) { return r.ate_m(); }), 3, true), under, g.runs.size(),
         metric ? PercentRange(Collect(g, [](const auto& r) { return r.size_error; })) : "-",
         Range(Collect(g, [](const auto& r) { return r.ate_sim3_m; }), 3, false),
-        Range(metric_after, 2, false),
+        BelowMonocular(g, groups), Range(metric_after, 2, false),
         Range(Collect(g, [](const auto& r) { return r.fps; }), 1, true),
         MedianOfKnown(Collect(g, [](const auto& r) { return r.extraction_ms; })),
         MedianOfKnown(Collect(g, [](const auto& r) { return r.tracking_ms; })),

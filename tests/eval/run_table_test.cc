@@ -56,6 +56,7 @@ struct FakeRun {
   double first_s = 2.0;    // the map's start
   int keep_every = 1;      // 2: every other frame has a pose
   double map_scale = 1.0;  // the estimate's size against the truth
+  double wobble_m = 0.0;   // a shape error no similarity takes out
   double fps = 41.0;
 };
 
@@ -73,7 +74,8 @@ std::filesystem::path MakeRun(const std::filesystem::path& sequence, const FakeR
     const double t = 0.1 * i;
     if (t < f.first_s - 1e-9 || frames % f.keep_every != 0) continue;
     const core::SE3 T = TruePose(t);
-    const Eigen::Vector3d p = centre + f.map_scale * (T.translation() - centre);
+    const Eigen::Vector3d p = centre + f.map_scale * (T.translation() - centre) +
+                              Eigen::Vector3d(f.wobble_m * std::sin(2.0 * t), 0.0, 0.0);
     est.push_back({i * kImageStepNs, T_map_w * core::SE3(T.so3(), p)});
   }
   io::WriteTum(dir / "trajectory.txt", est);
@@ -165,6 +167,7 @@ TEST_F(RunTableTest, GroupsRunsAndCountsSuccessesInTheTable) {
   grown.map_scale = 1.01;
   failed.maps = 2;
   mono.sensor = "monocular";
+  mono.wobble_m = 0.05;
   std::vector<RunMeasurement> runs = {
       MeasureRun(MakeRun(sequence_, FakeRun{})), MeasureRun(MakeRun(sequence_, mono)),
       MeasureRun(MakeRun(sequence_, grown)), MeasureRun(MakeRun(sequence_, failed))};
@@ -181,8 +184,11 @@ TEST_F(RunTableTest, GroupsRunsAndCountsSuccessesInTheTable) {
   EXPECT_THAT(text, HasSubstr("| 1 of 3 |"));
   EXPECT_THAT(text, HasSubstr("| +0.00 to +1.00 % |"));
   EXPECT_THAT(text, HasSubstr("| 1 | 1 of 1 |"));
-  EXPECT_THAT(text, HasSubstr("0.188 (over)"));    // the grown run
-  EXPECT_THAT(text, HasSubstr("0.000 (failed)"));  // exact, but on a second map
+  EXPECT_THAT(text, HasSubstr("0.188 (over)"));
+  // The IMU must only help: the exact and the failed run (both 0.000 m) are below the
+  // wobbling monocular run, the grown one (0.188 m) is not.
+  EXPECT_THAT(text, HasSubstr("| 2 of 3 (monocular 0.03"));  // the grown run
+  EXPECT_THAT(text, HasSubstr("0.000 (failed)"));            // exact, but on a second map
 
   const nlohmann::json j = RunTablesJson(groups, 0.001);
   EXPECT_EQ(j.at("groups").at(0).at("succeeded"), 2);
