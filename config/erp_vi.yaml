@@ -17,6 +17,8 @@ orb:
   subpixel_radius: 0        # > 0: FAST corners refined to sub-pixel on a (2r+1)^2 window
   corner_apex_shift: 0.0    # > 0: FAST corners moved this far (level px) towards their apex; 1.3
                             # sharpens the day maps, blurs the night one (docs/BENCHMARKS.md)
+  latitude_weight: true     # residual weight sigma = cos(latitude) / eta^level (paper Eq. 3);
+                            # false: 1 / eta^level (docs/BENCHMARKS.md, session 24)
   masked_rows: []           # [[begin, end], ...] fractions of the height, e.g. [[0.9, 1.0]]
 
 initializer:                # two views on the sphere, essential matrix on bearings

@@ -381,7 +381,9 @@ FeatureSet OrbExtractor::Extract(const cv::Mat& image) const {
       keypoint.scale = level.nominal_scale;
       keypoint.angle_deg = kp.angle;
       keypoint.response = corner.response;
-      keypoint.sigma = camera_.DistortionWeight(keypoint.uv.y(), l, options_.scale_factor);
+      keypoint.sigma = options_.latitude_weight
+                           ? camera_.DistortionWeight(keypoint.uv.y(), l, options_.scale_factor)
+                           : 1.0 / level.nominal_scale;
       out.keypoints.push_back(keypoint);
     }
     if (!descriptors.empty()) level_descriptors.push_back(descriptors);

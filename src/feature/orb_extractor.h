@@ -45,6 +45,13 @@ struct OrbExtractorOptions {
   /// ring's intensity differences point to (the ring FAST tested), to undo FAST's offset of
   /// about one diagonal step inside the corner on every level alike. Excludes subpixel_radius.
   double corner_apex_shift = 0.0;
+  /// Each keypoint's residual weight (its residuals carry information sigma^2 I): true gives the
+  /// paper's distortion-aware sigma = cos(latitude) / eta^level (Eq. 3), false 1 / eta^level.
+  /// panoair's default residual (ResidualKind::kTangent) is already an angle on the sphere, so
+  /// the cosine down-weights both directions of a high-latitude keypoint, its latitude too,
+  /// which no stretching blurs. Without it the visual-inertial maps' size came out nearer the
+  /// truth on three flights (docs/BENCHMARKS.md, session 24).
+  bool latitude_weight = true;
 
   /// Throws std::invalid_argument naming the first option out of range.
   void Check() const;

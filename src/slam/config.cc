@@ -30,6 +30,7 @@ void ParseOrb(core::ConfigNode node, feature::OrbExtractorOptions* o) {
   node.GetInRange("mask_margin_px", &o->mask_margin_px, 0, 200);
   node.GetInRange("subpixel_radius", &o->subpixel_radius, 0, 8);
   node.GetInRange("corner_apex_shift", &o->corner_apex_shift, 0.0, 3.0);
+  node.Get("latitude_weight", &o->latitude_weight);
   if (o->subpixel_radius > 0 && o->corner_apex_shift > 0.0) {
     node.Fail("corner_apex_shift", "excludes subpixel_radius > 0: set one of the two");
   }

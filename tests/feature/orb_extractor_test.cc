@@ -63,6 +63,25 @@ TEST(OrbExtractor, MeetsTargetWithConsistentKeypoints) {
   }
 }
 
+// latitude_weight: false keeps the same keypoints and weighs them by their level alone.
+TEST(OrbExtractor, WithoutTheLatitudeWeightSigmaIsTheLevelsAlone) {
+  OrbExtractorOptions options;
+  const FeatureSet weighted = OrbExtractor(Camera(), options).Extract(Panorama());
+  options.latitude_weight = false;
+  const FeatureSet level_only = OrbExtractor(Camera(), options).Extract(Panorama());
+  ASSERT_EQ(level_only.size(), weighted.size());
+  int off_equator = 0;
+  for (int i = 0; i < level_only.size(); ++i) {
+    const Keypoint& kp = level_only.keypoints[i];
+    EXPECT_EQ(kp.uv, weighted.keypoints[i].uv);
+    EXPECT_NEAR(kp.sigma, 1.0 / std::pow(1.2, kp.level), 1e-12);
+    const double cos_lat = std::cos((kp.uv.y() / kH - 0.5) * kPi);
+    EXPECT_NEAR(weighted.keypoints[i].sigma, cos_lat * kp.sigma, 1e-12);
+    off_equator += cos_lat < 0.9 ? 1 : 0;
+  }
+  EXPECT_GT(off_equator, 100);  // the two weights differ on many keypoints
+}
+
 TEST(OrbExtractor, SpreadsKeypointsEvenlyOverTheSphere) {
   const FeatureSet set = OrbExtractor(Camera(), OrbExtractorOptions{}).Extract(Panorama());
   // An independent partition into 72 cells of exactly equal solid angle: 6 latitude bands of

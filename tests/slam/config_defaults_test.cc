@@ -81,6 +81,7 @@ TEST(ConfigDefaultsTest, BothFilesShowTheOrbDefaults) {
     EXPECT_EQ(read.mask_margin_px, defaults.mask_margin_px);
     EXPECT_EQ(read.subpixel_radius, defaults.subpixel_radius);
     EXPECT_EQ(read.corner_apex_shift, defaults.corner_apex_shift);
+    EXPECT_EQ(read.latitude_weight, defaults.latitude_weight);
     EXPECT_TRUE(read.masked_row_bands.empty());
   }
 }
