@@ -128,6 +128,7 @@ void RunSlam(const RunArgs& args) {
   const slam::SystemStats st = system.stats();
   nlohmann::json j;
   j["sequence"] = args.sequence.string();
+  j["config"] = args.config.string();
   j["frames"] = st.frames;
   j["frames_tracked"] = st.tracked;
   j["frames_lost"] = st.lost;

@@ -107,8 +107,11 @@ std::vector<double> Collect(const RunGroup& group, F field) {
 }
 
 std::string GroupTitle(const RunGroup& group) {
-  return fmt::format("{} ({}, {}, stride {})", group.sequence.filename().string(), group.sensor,
-                     group.mode, group.stride);
+  std::string title = fmt::format("{} ({}, {}, stride {}", group.sequence.filename().string(),
+                                  group.sensor, group.mode, group.stride);
+  if (!group.config.empty())
+    title += ", " + std::filesystem::path(group.config).filename().string();
+  return title + ")";
 }
 
 nlohmann::json OrNull(double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); }
@@ -167,12 +170,13 @@ RunMeasurement MeasureRun(const std::filesystem::path& folder,
                            "sequence folder '" + run.sequence.string() +
                                "' not found (give it with --gt when it has moved)");
   }
+  using Ptr = nlohmann::json::json_pointer;
+  run.config = GetOr(stats, Ptr("/config"), std::string());  // absent before session 24
   run.sensor = Get<std::string>(stats, stats_file, "sensor");
   run.mode = Get<std::string>(stats, stats_file, "mode");
   run.stride = Get<int>(stats, stats_file, "stride");
   run.maps = Get<int>(stats, stats_file, "maps");
   run.frames = Get<int>(stats, stats_file, "frames");
-  using Ptr = nlohmann::json::json_pointer;
   run.fps = GetOr(stats, Ptr("/fps"), kNaN);
   run.fps_without_final_ba = GetOr(stats, Ptr("/fps_without_final_ba"), run.fps);
   run.peak_memory_mib = GetOr(stats, Ptr("/peak_memory_mib"), kNaN);
@@ -211,11 +215,13 @@ RunMeasurement MeasureRun(const std::filesystem::path& folder,
 std::vector<RunGroup> GroupRuns(const std::vector<RunMeasurement>& runs) {
   std::vector<RunGroup> groups;
   for (const RunMeasurement& run : runs) {
-    auto key = [](const auto& x) { return std::tie(x.sequence, x.sensor, x.mode, x.stride); };
+    auto key = [](const auto& x) {
+      return std::tie(x.sequence, x.config, x.sensor, x.mode, x.stride);
+    };
     auto it = std::find_if(groups.begin(), groups.end(),
                            [&](const RunGroup& g) { return key(g) == key(run); });
     if (it == groups.end()) {
-      groups.push_back({run.sequence, run.sensor, run.mode, run.stride, {}});
+      groups.push_back({run.sequence, run.config, run.sensor, run.mode, run.stride, {}});
       it = groups.end() - 1;
     }
     it->runs.push_back(run);
@@ -291,6 +297,7 @@ nlohmann::json RunTablesJson(const std::vector<RunGroup>& groups, double aim_fra
   j["groups"] = nlohmann::json::array();
   for (const RunGroup& g : groups) {
     nlohmann::json jg = {{"sequence", g.sequence.string()},
+                         {"config", g.config},
                          {"sensor", g.sensor},
                          {"mode", g.mode},
                          {"stride", g.stride},

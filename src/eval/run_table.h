@@ -13,6 +13,7 @@ namespace panoair::eval {
 struct RunMeasurement {
   std::filesystem::path folder;
   std::filesystem::path sequence;  ///< where the ground truth and the image list were read
+  std::string config;              ///< stats.json "config": the configuration file of the run
   std::string sensor;              ///< stats.json "sensor": "visual-inertial" or "monocular"
   std::string mode;                ///< "threaded" or "sequential"
   int stride = 1;
@@ -55,16 +56,17 @@ struct RunMeasurement {
 RunMeasurement MeasureRun(const std::filesystem::path& folder,
                           const std::filesystem::path& sequence = {});
 
-/// Runs of one flight with one configuration of sensor, mode and stride, in input order.
+/// Runs of one flight with one configuration file, sensor, mode and stride, in input order.
 struct RunGroup {
   std::filesystem::path sequence;
+  std::string config;
   std::string sensor;
   std::string mode;
   int stride = 1;
   std::vector<RunMeasurement> runs;
 };
 
-/// Groups runs by (sequence, sensor, mode, stride), groups in order of first appearance.
+/// Groups runs by (sequence, config, sensor, mode, stride), groups in order of first appearance.
 std::vector<RunGroup> GroupRuns(const std::vector<RunMeasurement>& runs);
 
 /// Median with numpy's definition (the mean of the two middle values of an even count).

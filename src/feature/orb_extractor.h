@@ -49,8 +49,9 @@ struct OrbExtractorOptions {
   /// paper's distortion-aware sigma = cos(latitude) / eta^level (Eq. 3), false 1 / eta^level.
   /// panoair's default residual (ResidualKind::kTangent) is already an angle on the sphere, so
   /// the cosine down-weights both directions of a high-latitude keypoint, its latitude too,
-  /// which no stretching blurs. Without it the visual-inertial maps' size came out nearer the
-  /// truth on three flights (docs/BENCHMARKS.md, session 24).
+  /// which the projection does not stretch. Without it, single sequential visual-inertial runs
+  /// gave sizes nearer the truth on four of five flights, but threaded sets of 3-5 runs did not
+  /// differ from the default (docs/BENCHMARKS.md, session 24).
   bool latitude_weight = true;
 
   /// Throws std::invalid_argument naming the first option out of range.

@@ -51,6 +51,7 @@ std::filesystem::path MakeSequence() {
 
 struct FakeRun {
   std::string sensor = "visual-inertial";
+  std::string config = "config/erp_vi.yaml";
   int maps = 1;
   int stride = 1;
   double first_s = 2.0;    // the map's start
@@ -80,6 +81,7 @@ std::filesystem::path MakeRun(const std::filesystem::path& sequence, const FakeR
   }
   io::WriteTum(dir / "trajectory.txt", est);
   nlohmann::json stats = {{"sequence", sequence.string()},
+                          {"config", f.config},
                           {"sensor", f.sensor},
                           {"mode", "threaded"},
                           {"stride", f.stride},
@@ -195,6 +197,18 @@ TEST_F(RunTableTest, GroupsRunsAndCountsSuccessesInTheTable) {
   EXPECT_EQ(j.at("groups").at(0).at("under_aim"), 1);
   EXPECT_EQ(j.at("groups").at(0).at("runs").size(), 3u);
   EXPECT_TRUE(j.at("groups").at(1).at("runs").at(0).at("size_error").is_null());
+}
+
+TEST_F(RunTableTest, RunsOfTwoConfigurationsFormTwoGroups) {
+  FakeRun other;
+  other.config = "/tmp/elsewhere/variant.yaml";
+  const std::vector<RunGroup> groups =
+      GroupRuns({MeasureRun(MakeRun(sequence_, FakeRun{})), MeasureRun(MakeRun(sequence_, other)),
+                 MeasureRun(MakeRun(sequence_, FakeRun{}))});
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].runs.size(), 2u);
+  EXPECT_EQ(groups[1].config, other.config);
+  EXPECT_THAT(FormatRunTables(groups, 0.001), HasSubstr("stride 1, variant.yaml)"));
 }
 
 TEST(RunTableMedian, UsesNumpysDefinition) {
