@@ -26,6 +26,7 @@ struct SimArgs {
   double duration_scale = 1.0;
   std::optional<std::uint64_t> seed;
   int threads = 0;
+  bool resume = false;
 };
 
 // "frames 120/2610  9.8 fps  ETA 4m15s" on one stderr line, redrawn at most twice a second.
@@ -78,8 +79,14 @@ void RunSim(const SimArgs& args) {
                scenario.imu.noise.rate_hz);
 
   ProgressLine progress;
-  simulator.Write(args.out,
-                  [&progress](std::size_t done, std::size_t total) { progress(done, total); });
+  const auto report = [&progress](std::size_t done, std::size_t total) { progress(done, total); };
+  if (args.resume) {
+    const std::size_t kept = simulator.Resume(args.out, report);
+    spdlog::info("kept {} of {} images already written, rendered the rest", kept,
+                 simulator.image_offsets_ns().size());
+  } else {
+    simulator.Write(args.out, report);
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   spdlog::info("wrote {} in {:.1f} s", args.out.string(), seconds);
@@ -98,7 +105,8 @@ void AddSimCommand(CLI::App& root) {
   sub->add_option("--scenario", args->scenario, "scenario YAML file")
       ->required()
       ->check(CLI::ExistingFile);
-  sub->add_option("--out", args->out, "output sequence folder (must not exist or be empty)")
+  sub->add_option("--out", args->out,
+                  "output sequence folder (must not exist or be empty, unless --resume)")
       ->required();
   sub->add_option("--duration-scale", args->duration_scale,
                   "scale duration and length together (speed kept), e.g. 0.1 for a short "
@@ -107,6 +115,9 @@ void AddSimCommand(CLI::App& root) {
   sub->add_option("--seed", args->seed, "random seed (default: the scenario's)");
   sub->add_option("--threads", args->threads, "worker threads (0 = all cores)")
       ->capture_default_str();
+  sub->add_flag("--resume", args->resume,
+                "finish an interrupted render into --out: keep its complete images, render the "
+                "rest (same scenario, --seed and --duration-scale; checked first)");
   sub->callback([args] { RunSim(*args); });
 }
 

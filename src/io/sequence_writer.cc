@@ -54,6 +54,21 @@ SequenceWriter::SequenceWriter(const fs::path& dir, const CameraConfig& camera,
   OpenCsv(dir_ / "imu0" / "data.csv", ImuCsvHeader(), &imu_csv_);
 }
 
+SequenceWriter::SequenceWriter(const fs::path& dir, const CameraConfig& camera, ImagesOnly)
+    : dir_(dir), camera_(camera), images_only_(true) {
+  const fs::path images = dir_ / "cam0" / "data";
+  if (!fs::is_directory(images)) {
+    throw core::InputError(images, 0, "expected the image folder of an interrupted sequence");
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(images)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 8 && name.compare(name.size() - 8, 8, ".tmp.png") == 0) {
+      fs::remove(entry.path());
+    }
+  }
+  OpenCsv(dir_ / "cam0" / "data.csv", ImageListHeader(), &cam_csv_);
+}
+
 SequenceWriter::~SequenceWriter() {
   try {
     Close();
@@ -71,18 +86,38 @@ void SequenceWriter::AddImage(core::TimestampNs t_ns, const cv::Mat& image) {
                                 std::to_string(camera_.width) + "x" +
                                 std::to_string(camera_.height) + " image");
   }
-  const std::string filename = std::to_string(t_ns) + ".png";
-  const fs::path file = dir_ / "cam0" / "data" / filename;
-  if (!cv::imwrite(file.string(), image)) {
-    throw std::runtime_error(file.string() + ": cannot write image");
+  const fs::path file = ImagePath(t_ns);
+  // Written whole under a temporary name, then renamed: a file under the final name is complete.
+  const fs::path partial = fs::path(file).replace_extension(".tmp.png");
+  if (!cv::imwrite(partial.string(), image)) {
+    throw std::runtime_error(partial.string() + ": cannot write image");
   }
-  cam_csv_ << t_ns << ',' << filename << '\n';
+  fs::rename(partial, file);
+  cam_csv_ << t_ns << ',' << file.filename().string() << '\n';
   last_image_t_ = t_ns;
   has_image_ = true;
 }
 
+void SequenceWriter::AddExistingImage(core::TimestampNs t_ns) {
+  if (closed_) throw std::logic_error("SequenceWriter::AddExistingImage after Close");
+  if (!images_only_) throw std::logic_error("SequenceWriter::AddExistingImage: not resuming");
+  CheckIncreasing("image", t_ns, has_image_, last_image_t_);
+  const fs::path file = ImagePath(t_ns);
+  if (!fs::is_regular_file(file)) {
+    throw std::logic_error("SequenceWriter::AddExistingImage: no file " + file.string());
+  }
+  cam_csv_ << t_ns << ',' << file.filename().string() << '\n';
+  last_image_t_ = t_ns;
+  has_image_ = true;
+}
+
+fs::path SequenceWriter::ImagePath(core::TimestampNs t_ns) const {
+  return dir_ / "cam0" / "data" / (std::to_string(t_ns) + ".png");
+}
+
 void SequenceWriter::AddImu(const imu::ImuSample& sample) {
   if (closed_) throw std::logic_error("SequenceWriter::AddImu after Close");
+  if (images_only_) throw std::logic_error("SequenceWriter::AddImu: resuming images only");
   CheckIncreasing("IMU", sample.t_ns, has_imu_, last_imu_t_);
   imu_csv_ << FormatImuRow(sample) << '\n';
   last_imu_t_ = sample.t_ns;
@@ -91,6 +126,7 @@ void SequenceWriter::AddImu(const imu::ImuSample& sample) {
 
 void SequenceWriter::AddGroundTruth(const GroundTruthState& state) {
   if (closed_) throw std::logic_error("SequenceWriter::AddGroundTruth after Close");
+  if (images_only_) throw std::logic_error("SequenceWriter::AddGroundTruth: resuming images only");
   CheckIncreasing("ground-truth", state.t_ns, has_gt_, last_gt_t_);
   if (!gt_csv_.is_open()) {
     // Created on first use: the ground truth is optional, and its folder's presence is what
@@ -101,6 +137,14 @@ void SequenceWriter::AddGroundTruth(const GroundTruthState& state) {
   gt_csv_ << FormatGroundTruthRow(state) << '\n';
   last_gt_t_ = state.t_ns;
   has_gt_ = true;
+}
+
+void SequenceWriter::Flush() {
+  for (std::ofstream* out : {&cam_csv_, &imu_csv_, &gt_csv_}) {
+    if (out->is_open() && !out->flush()) {
+      throw std::runtime_error(dir_.string() + ": writing the sequence's csv files failed");
+    }
+  }
 }
 
 void SequenceWriter::Close() {

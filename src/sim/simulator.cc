@@ -125,6 +125,7 @@ io::ImuConfig Simulator::imu_config() const {
 void Simulator::Write(const std::filesystem::path& dir, const SimProgress& progress) const {
   io::SequenceWriter writer(dir, camera_config(), imu_config());
   WriteImuAndGroundTruth(&writer);
+  writer.Flush();  // on disk whole before the long part: a stopped render can be resumed
   WriteImages(&writer, progress);
   writer.Close();
 }
@@ -139,14 +140,21 @@ void Simulator::WriteImuAndGroundTruth(io::SequenceWriter* writer) const {
   }
 }
 
-void Simulator::WriteImages(io::SequenceWriter* writer, const SimProgress& progress) const {
+cv::Mat Simulator::RenderImage(std::size_t k) const {
+  const auto T_w_c_at = [this](double t_s) { return CameraPose(t_s); };
+  return renderer_->Render(T_w_c_at, core::NsToSeconds(image_offsets_ns_[k]),
+                           MixSeed(scenario_.seed, kStreamImageNoise + k));
+}
+
+void Simulator::WriteImages(io::SequenceWriter* writer, const SimProgress& progress,
+                            const std::vector<char>* keep) const {
   struct Frame {
     std::size_t index = 0;
-    cv::Mat image;
+    cv::Mat image;  // empty for a kept image
   };
   const std::size_t total = image_offsets_ns_.size();
   std::size_t next = 0, done = 0;
-  const auto T_w_c_at = [this](double t_s) { return CameraPose(t_s); };
+  const auto kept = [keep](std::size_t k) { return keep != nullptr && (*keep)[k] != 0; };
   // Two frames in flight: one renders while the other is encoded and written, in order.
   tbb::parallel_pipeline(
       2, tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
@@ -160,13 +168,15 @@ void Simulator::WriteImages(io::SequenceWriter* writer, const SimProgress& progr
              tbb::make_filter<std::size_t, Frame>(
                  tbb::filter_mode::parallel,
                  [&](std::size_t k) {
-                   const double t_s = core::NsToSeconds(image_offsets_ns_[k]);
-                   return Frame{k,
-                                renderer_->Render(T_w_c_at, t_s,
-                                                  MixSeed(scenario_.seed, kStreamImageNoise + k))};
+                   return Frame{k, kept(k) ? cv::Mat() : RenderImage(k)};
                  }) &
              tbb::make_filter<Frame, void>(tbb::filter_mode::serial_in_order, [&](const Frame& f) {
-               writer->AddImage(scenario_.start_time_ns + image_offsets_ns_[f.index], f.image);
+               const core::TimestampNs t_ns = scenario_.start_time_ns + image_offsets_ns_[f.index];
+               if (kept(f.index)) {
+                 writer->AddExistingImage(t_ns);
+               } else {
+                 writer->AddImage(t_ns, f.image);
+               }
                ++done;
                if (progress) progress(done, total);
              }));

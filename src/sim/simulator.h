@@ -37,6 +37,15 @@ class Simulator {
   /// the images. Deterministic for the scenario's seed, whatever the thread count.
   void Write(const std::filesystem::path& dir, const SimProgress& progress = nullptr) const;
 
+  /// Finishes a Write into dir that was interrupted (or writes dir anew if it does not exist or
+  /// is empty). It first checks that dir holds this scenario's sequence: both sensor.yaml files,
+  /// the IMU and the ground truth must equal what Write writes (core::InputError naming the
+  /// first file and line that differ, before anything in dir changes), and the last complete
+  /// image must equal its render again. Then it keeps every complete image, renders the others
+  /// and rewrites cam0/data.csv. The result equals an uninterrupted Write byte for byte.
+  /// Returns the number of images kept; progress counts kept images as done.
+  std::size_t Resume(const std::filesystem::path& dir, const SimProgress& progress = nullptr) const;
+
   /// Camera pose in the world at sequence time t (s): T_w_b(t) * T_b_c.
   core::SE3 CameraPose(double t_s) const;
   /// Image timestamps as offsets (ns) from the sequence start; each exposure (and rolling
@@ -56,7 +65,16 @@ class Simulator {
 
  private:
   void WriteImuAndGroundTruth(io::SequenceWriter* writer) const;
-  void WriteImages(io::SequenceWriter* writer, const SimProgress& progress) const;
+  /// Image k of image_offsets_ns(), rendered with its own noise seed.
+  cv::Mat RenderImage(std::size_t k) const;
+  /// Renders and writes every image, except those marked in keep (if given), which the writer
+  /// lists as already written.
+  void WriteImages(io::SequenceWriter* writer, const SimProgress& progress,
+                   const std::vector<char>* keep = nullptr) const;
+  /// Complete images already in dir: keep[k] for image k; checks the last one against a render.
+  std::vector<char> FindCompleteImages(const std::filesystem::path& dir) const;
+  /// core::InputError unless dir's sensor files, IMU and ground truth equal what Write writes.
+  void CheckSameSequence(const std::filesystem::path& dir) const;
 
   Scenario scenario_;
   std::optional<Trajectory> trajectory_;

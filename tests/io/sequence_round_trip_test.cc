@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
@@ -294,6 +296,44 @@ TEST(SequenceWriterTest, RejectsMisuse) {
   EXPECT_THROW(writer.AddImu(seq.imu_samples[2]), std::logic_error);
   // A folder with content is never overwritten.
   EXPECT_THROW(SequenceWriter another(tmp.path(), seq.camera, seq.imu), core::InputError);
+}
+
+TEST(SequenceWriterTest, ImagesOnlyRewritesTheImageListAndKeepsTheRest) {
+  TempDir tmp;
+  SmallSequence seq = MakeSmallSequence();
+  const std::filesystem::path dir = tmp.path() / "seq";
+  {
+    SequenceWriter writer(dir, seq.camera, seq.imu);
+    writer.AddImage(100, seq.images[0]);
+    writer.AddImage(200, seq.images[1]);
+    for (const imu::ImuSample& s : seq.imu_samples) writer.AddImu(s);
+    writer.Flush();
+    std::ifstream csv(dir / "imu0" / "data.csv");
+    std::size_t lines = 0;
+    for (std::string line; std::getline(csv, line);) ++lines;
+    EXPECT_EQ(lines, seq.imu_samples.size() + 1) << "every row on disk before Close";
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "cam0" / "data" / "100.tmp.png"))
+      << "renamed into place";
+  std::ofstream(dir / "cam0" / "data" / "300.tmp.png") << "cut short";
+  {
+    SequenceWriter writer(dir, seq.camera, SequenceWriter::ImagesOnly{});
+    EXPECT_FALSE(std::filesystem::exists(dir / "cam0" / "data" / "300.tmp.png"));
+    writer.AddExistingImage(100);
+    EXPECT_THROW(writer.AddExistingImage(100), std::invalid_argument) << "not increasing";
+    EXPECT_THROW(writer.AddExistingImage(150), std::logic_error) << "no such file";
+    writer.AddImage(300, seq.images[2]);
+    EXPECT_THROW(writer.AddImu(seq.imu_samples[0]), std::logic_error);
+    EXPECT_THROW(writer.AddGroundTruth(seq.ground_truth[0]), std::logic_error);
+  }
+  // 200 was not listed again: the reader sees 100 and 300, and every IMU sample.
+  SequenceReader reader(dir);
+  ASSERT_EQ(reader.num_images(), 2u);
+  EXPECT_EQ(reader.image_timestamps()[1], 300);
+  EXPECT_TRUE(SameImage(reader.LoadImage(1), seq.images[2]));
+  EXPECT_EQ(reader.num_imu_samples(), seq.imu_samples.size());
+  EXPECT_THROW(SequenceWriter(tmp.path() / "none", seq.camera, SequenceWriter::ImagesOnly{}),
+               core::InputError);
 }
 
 }  // namespace

@@ -6,9 +6,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <string>
 
 #include "common/temp_path.h"
+#include "core/error.h"
 #include "io/sequence_reader.h"
 #include "sim/imu_simulator.h"
 #include "sim/scenario.h"
@@ -123,6 +125,87 @@ TEST(SimulatorE2eTest, DeterministicForASeed) {
     EXPECT_EQ(cv::norm(ra.LoadImage(k), rb.LoadImage(k), cv::NORM_INF), 0.0) << "image " << k;
   }
   EXPECT_NE(ReadAll(a / "imu0/data.csv"), ReadAll(c / "imu0/data.csv")) << "another seed";
+}
+
+// Every file of a sequence folder, by path relative to it, with its bytes.
+std::map<std::string, std::string> AllFiles(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = ReadAll(e.path());
+  }
+  return files;
+}
+
+TEST(SimulatorE2eTest, ResumeFinishesAnInterruptedWriteByteForByte) {
+  const Scenario scenario = TwoSeconds();
+  const Simulator sim(scenario);
+  const fs::path whole = FreshDir("resume_whole"), cut = FreshDir("resume_cut");
+  sim.Write(whole);
+  sim.Write(cut);
+  // Interrupt `cut`: the second half of its images gone, one image cut short, a half-written
+  // temporary file, and the image list stopped mid-line.
+  const std::size_t n = sim.image_offsets_ns().size(), half = n / 2;
+  const auto image = [&](const fs::path& dir, std::size_t k) {
+    return dir / "cam0" / "data" /
+           (std::to_string(scenario.start_time_ns + sim.image_offsets_ns()[k]) + ".png");
+  };
+  for (std::size_t k = half; k < n; ++k) fs::remove(image(cut, k));
+  const std::string short_image = ReadAll(image(cut, 3));
+  std::ofstream(image(cut, 3), std::ios::binary) << short_image.substr(0, short_image.size() / 2);
+  std::ofstream(fs::path(image(cut, half)).replace_extension(".tmp.png")) << "partial";
+  const std::string list = ReadAll(cut / "cam0" / "data.csv");
+  std::ofstream(cut / "cam0" / "data.csv", std::ios::binary) << list.substr(0, list.size() / 3);
+
+  std::size_t last_done = 0;
+  const std::size_t kept = sim.Resume(cut, [&](std::size_t done, std::size_t total) {
+    EXPECT_EQ(done, last_done + 1);
+    EXPECT_EQ(total, n);
+    last_done = done;
+  });
+  EXPECT_EQ(kept, half - 1) << "all but the cut-short image of the first half";
+  EXPECT_EQ(last_done, n);
+  const std::map<std::string, std::string> a = AllFiles(whole), b = AllFiles(cut);
+  EXPECT_EQ(a.size(), b.size()) << "no file more or less";
+  for (const auto& [name, bytes] : a) {
+    ASSERT_TRUE(b.count(name)) << name;
+    EXPECT_TRUE(b.at(name) == bytes) << name << " differs";
+  }
+  // A finished folder resumes to itself, keeping every image.
+  EXPECT_EQ(sim.Resume(cut), n);
+  EXPECT_TRUE(AllFiles(cut) == a);
+}
+
+TEST(SimulatorE2eTest, ResumeRefusesAFolderOfAnotherSequenceAndLeavesItAlone) {
+  const fs::path dir = FreshDir("resume_other");
+  Simulator(TwoSeconds()).Write(dir);
+  const std::map<std::string, std::string> before = AllFiles(dir);
+  // Another seed: the IMU noise differs from the first sample on.
+  try {
+    Simulator(TwoSeconds(8)).Resume(dir);
+    ADD_FAILURE() << "another seed resumed";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("imu0/data.csv:2:"), std::string::npos) << e.what();
+  }
+  // Night lighting: IMU and ground truth are the same; the longer exposure moves the image
+  // times, and at the same exposure the images differ.
+  Scenario night = TwoSeconds();
+  night.render.lighting = "night";
+  for (const char* expected : {"not an image time", "differs from this scenario's render"}) {
+    try {
+      Simulator(night).Resume(dir);
+      ADD_FAILURE() << "night lighting resumed";
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(".png: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+    night.render.exposure_s = 0.004;  // the cloudy preset's
+  }
+  const std::map<std::string, std::string> after = AllFiles(dir);
+  EXPECT_EQ(after.size(), before.size());
+  for (const auto& [name, bytes] : before) {
+    EXPECT_TRUE(after.count(name) && after.at(name) == bytes) << name << " changed";
+  }
+  EXPECT_FALSE(fs::exists(fs::path(dir).concat(".resume-check"))) << "scratch folder removed";
 }
 
 }  // namespace
