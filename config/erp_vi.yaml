@@ -138,6 +138,8 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
                                     # go (the local BAs: half)
     final_ba_keeps_trust_region: true  # ...and the rest go on from the first stage's LM damping:
                                     # restarted, 10 left seq11 at 0.35 m (25: 0.06; kept: 0.06)
+    final_ba_min_fps: 0.0           # > 0, threaded only: the final BA stops when the run would
+                                    # fall below this many frames/s (a real-time budget); 0: none
   ba:                               # VI local BA (paper Eq. 5)
     window: 10                      # keyframes optimised with velocity and biases
     max_fixed_keyframes: 200        # covisible keyframes held fixed

@@ -190,6 +190,7 @@ void RunSlam(const RunArgs& args) {
     imu["bias_accel"] = {st.bias.accel.x(), st.bias.accel.y(), st.bias.accel.z()};
     imu["dead_reckoning_frames"] = st.dead_reckoning_frames;
     imu["final_vi_ba_keyframes"] = st.final_vi_ba_keyframes;  // 0: none ran
+    imu["final_vi_ba_time_limited"] = st.final_vi_ba_time_limited;
   }
   std::ofstream out(args.output / "stats.json");
   out << j.dump(2) << "\n";

@@ -129,8 +129,8 @@ std::string BelowMonocular(const RunGroup& g, const std::vector<RunGroup>& group
     if (std::isnan(reference)) return "-";
     int below = 0;
     for (const RunMeasurement& r : g.runs) below += r.ate_se3_m < reference ? 1 : 0;
-    return fmt::format("{} of {} (monocular {:.3f}, {} runs)", below, g.runs.size(), reference,
-                       mono.runs.size());
+    return fmt::format("{} of {} (monocular {:.3f}, {} run{})", below, g.runs.size(), reference,
+                       mono.runs.size(), mono.runs.size() == 1 ? "" : "s");
   }
   return "-";
 }

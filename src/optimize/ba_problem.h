@@ -6,6 +6,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <map>
 #include <optional>
@@ -64,6 +65,10 @@ struct BAProblemOptions {
   /// Optional: the solve stops at the next iteration once *abort is true (the iterate reached
   /// so far is kept and written back); null never stops early.
   const std::atomic<bool>* abort = nullptr;
+  /// Optional wall-clock limit: each stage gets the time left (Ceres' max_solver_time_in_seconds,
+  /// checked once per iteration, so one iteration may overrun it), and the second stage is
+  /// skipped once it has passed. The iterate reached is kept. Not reproducible: threaded mode.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
 };
 
 /// A copy of the part of the map one bundle adjustment optimises: taken under the map's

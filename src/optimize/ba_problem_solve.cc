@@ -136,6 +136,13 @@ void SolveBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
       std::clamp(options.first_stage_iterations.value_or(options.max_iterations / 2), 1,
                  std::max(1, options.max_iterations));
   solver_options.max_num_iterations = first_iterations;
+  // Seconds left before the deadline (a large number without one).
+  const auto seconds_left = [&options] {
+    if (!options.deadline) return 1e9;
+    return std::chrono::duration<double>(*options.deadline - std::chrono::steady_clock::now())
+        .count();
+  };
+  solver_options.max_solver_time_in_seconds = std::max(seconds_left(), 1e-3);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &ceres_problem, &summary);
   LogSummary("first stage", summary);
@@ -144,7 +151,8 @@ void SolveBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
   stats->iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
   problem->solved = summary.IsSolutionUsable();
   const int second_iterations = options.max_iterations - first_iterations;
-  const bool aborted = options.abort != nullptr && options.abort->load();
+  const bool aborted =
+      (options.abort != nullptr && options.abort->load()) || !(seconds_left() > 0.0);
   if (problem->solved && second_iterations > 0 && !aborted) {
     int excluded = 0;
     const std::vector<double> chi2 = EdgeChi2(camera, T_b_c, options.residual, *problem);
@@ -156,6 +164,7 @@ void SolveBAProblem(const camera::Equirectangular& camera, const core::SE3& T_b_
     }
     if (excluded > 0 || summary.termination_type == ceres::NO_CONVERGENCE) {
       solver_options.max_num_iterations = second_iterations;
+      solver_options.max_solver_time_in_seconds = std::max(seconds_left(), 1e-3);
       if (options.second_stage_keeps_trust_region && !summary.iterations.empty()) {
         solver_options.initial_trust_region_radius = std::min(
             summary.iterations.back().trust_region_radius, solver_options.max_trust_region_radius);

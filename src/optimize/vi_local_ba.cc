@@ -29,6 +29,7 @@ BAProblemOptions VisualOptions(const ViLocalBAOptions& options) {
   visual.visual_weight = 1.0 / (options.visual_noise_px * options.visual_noise_px);
   visual.linear_solver = options.linear_solver;
   visual.abort = options.abort;
+  visual.deadline = options.deadline;
   return visual;
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -70,6 +71,8 @@ struct ViLocalBAOptions {
   /// Optional: the solve stops at the next iteration once *abort is true (ORB-SLAM's
   /// mbAbortBA, raised when a new keyframe arrives); the iterate reached so far is kept.
   const std::atomic<bool>* abort = nullptr;
+  /// Optional wall-clock limit (BAProblemOptions::deadline).
+  std::optional<std::chrono::steady_clock::time_point> deadline;
 };
 
 /// The copy of the map a VI local BA optimises (see BAProblem): the visual part plus, per

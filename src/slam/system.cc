@@ -284,10 +284,25 @@ void System::Finish() {
   FullBAStages stages;
   stages.first_stage_iterations = options_.inertial.init.final_ba_first_stage_iterations;
   stages.second_stage_keeps_trust_region = options_.inertial.init.final_ba_keeps_trust_region;
+  const double min_fps = options_.inertial.init.final_ba_min_fps;
+  if (min_fps > 0.0 && !mapping_stage_->sequential()) {
+    stages.deadline =
+        first_image_clock_ + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::duration<double>(stats_.frames / min_fps));
+    if (start >= *stages.deadline) {
+      stats_.final_vi_ba_time_limited = true;
+      spdlog::info("run: no time left for the final VI BA at {:.1f} frames/s (final_ba_min_fps)",
+                   min_fps);
+      return;
+    }
+  }
   stats_.final_vi_ba_keyframes =
       FullViBundleAdjustment(window, iterations, threads, stages).keyframes;
   stats_.final_vi_ba_ms = MsSince(start);
-  spdlog::info("run: final VI BA over {} keyframes in {:.0f} ms", window, stats_.final_vi_ba_ms);
+  stats_.final_vi_ba_time_limited =
+      stages.deadline.has_value() && std::chrono::steady_clock::now() >= *stages.deadline;
+  spdlog::info("run: final VI BA over {} keyframes in {:.0f} ms{}", window, stats_.final_vi_ba_ms,
+               stats_.final_vi_ba_time_limited ? ", stopped by final_ba_min_fps" : "");
 }
 
 SystemStats System::stats() const {
@@ -323,7 +338,10 @@ SystemStats System::stats() const {
 TrackingResult System::ProcessImage(std::size_t image_index, core::TimestampNs t_ns,
                                     const cv::Mat& gray) {
   ++stats_.frames;
-  if (stats_.frames == 1) first_image_ns_ = t_ns;
+  if (stats_.frames == 1) {
+    first_image_ns_ = t_ns;
+    first_image_clock_ = std::chrono::steady_clock::now();
+  }
   UpdateInertial();
   // Tracking looks back at most to its newest keyframe or its initialisation reference.
   if (inertial_) imu_buffer_.EraseBefore(t_ns - 10'000'000'000LL);

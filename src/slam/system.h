@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -66,9 +67,11 @@ struct SystemStats {
   /// The VI BA over every keyframe at Finish (inertial.init.final_ba_iterations; 0: not run).
   double final_vi_ba_ms = 0;
   int final_vi_ba_keyframes = 0;  ///< keyframes it optimised (the map's first is held fixed)
-  int keyframes_mapped = 0;       ///< processed by local mapping (not culled while queued)
-  int keyframes_culled = 0;       ///< erased as redundant by local mapping
-  int ba_aborted = 0;             ///< local BAs stopped early by a new keyframe
+  /// inertial.init.final_ba_min_fps cut it short (or left it no time at all: keyframes 0).
+  bool final_vi_ba_time_limited = false;
+  int keyframes_mapped = 0;  ///< processed by local mapping (not culled while queued)
+  int keyframes_culled = 0;  ///< erased as redundant by local mapping
+  int ba_aborted = 0;        ///< local BAs stopped early by a new keyframe
   /// From the first image to the first map's two-view start (its second view: the first
   /// frame tracked after the reference; a hover or a slow take-off delays it).
   double map_start_time_s = 0;
@@ -179,6 +182,8 @@ class System {
   SystemOptions options_;
   bool inertial_ = false;
   bool finished_ = false;  ///< Finish() has run its final VI BA (once)
+  /// Wall clock at the first image: the final VI BA's real-time budget counts from it.
+  std::chrono::steady_clock::time_point first_image_clock_;
   imu::NoiseParams imu_noise_;
   Eigen::Vector3d g_w_ = Eigen::Vector3d(0, 0, -9.81);
   ImuBuffer imu_buffer_;

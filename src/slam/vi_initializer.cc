@@ -195,6 +195,7 @@ optimize::BAStats ViInitializer::FullBundleAdjustment(
   ba.max_iterations = iterations;
   ba.first_stage_iterations = stages.first_stage_iterations;
   ba.second_stage_keeps_trust_region = stages.second_stage_keeps_trust_region;
+  ba.deadline = stages.deadline;
   ba.estimate_gravity = options_.full_ba_gravity;
   ba.visual_noise_px = options_.visual_noise_px;
   ba.line_delay_s = line_delay_s_;

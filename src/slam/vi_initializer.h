@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <optional>
 #include <vector>
 
@@ -20,6 +21,8 @@ namespace panoair::slam {
 struct FullBAStages {
   std::optional<int> first_stage_iterations;  ///< unset: half of the iterations
   bool second_stage_keeps_trust_region = false;
+  /// Optional wall-clock limit (optimize::BAProblemOptions::deadline).
+  std::optional<std::chrono::steady_clock::time_point> deadline;
 };
 
 struct ViInitializerOptions {
@@ -100,6 +103,12 @@ struct ViInitializerOptions {
   /// the scale still moved; 25: 0.057 m); carried on, 10 give seq11 0.056 m and seq04 1.012 m
   /// (25 restarted: 1.017 m) in 30 % less time (sequential; docs/BENCHMARKS.md, session 21).
   bool final_ba_keeps_trust_region = true;
+  /// Threaded mode only: the final VI BA stops (at its next iteration) when the whole run,
+  /// from its first frame, would fall below this many frames per second, and is skipped when
+  /// no time is left; 0: no limit. The sequential mode ignores it, since a time limit is not
+  /// reproducible. A real-time budget for a run that must keep pace with the camera; the
+  /// trajectory is then that of an unfinished final BA (docs/BENCHMARKS.md, session 25).
+  double final_ba_min_fps = 0.0;
   /// The full VI BA estimates the gravity direction with the map (see
   /// optimize::ViLocalBAOptions::estimate_gravity).
   bool full_ba_gravity = true;

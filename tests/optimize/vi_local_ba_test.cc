@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -480,6 +481,30 @@ TEST_F(ViLocalBATest, AbortFlagStopsTheSolveAndKeepsTheMapConsistent) {
   EXPECT_TRUE(std::isfinite(after.position_m));
   EXPECT_LE(after.position_m, before.position_m);
   EXPECT_GT(after.position_m, 1e-3);  // far from the converged 5e-4
+}
+
+TEST_F(ViLocalBATest, APassedDeadlineStopsTheSolveAfterOneIteration) {
+  for (const bool limited : {false, true}) {
+    ViScene vi = Make({});
+    const std::vector<map::KeyframeId> window = Window(vi);
+    const std::vector<map::LandmarkId> landmarks = Perturb(vi, window, 19);
+    const StateErrors before = ErrorsOf(vi, window, landmarks);
+    ViLocalBAOptions options;
+    if (limited) options.deadline = std::chrono::steady_clock::now();
+    const BAStats stats =
+        ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, options);
+    const StateErrors after = ErrorsOf(vi, window, landmarks);
+    EXPECT_TRUE(std::isfinite(after.position_m));
+    EXPECT_LE(after.position_m, before.position_m);
+    if (limited) {
+      // Ceres checks the time once per iteration, and the second stage is skipped.
+      EXPECT_LE(stats.iterations, 1);
+      EXPECT_GT(after.position_m, 1e-3);  // far from the converged 5e-4
+    } else {
+      EXPECT_GT(stats.iterations, 2);
+      EXPECT_LT(after.position_m, 1e-3);
+    }
+  }
 }
 
 // Scales the map about its first keyframe (poses, velocities, landmarks), which the full BA
