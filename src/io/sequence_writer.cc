@@ -13,6 +13,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr const char* kPartialImageSuffix = ".tmp.png";
+
 void OpenCsv(const fs::path& file, const std::string& header, std::ofstream* out) {
   out->open(file, std::ios::binary);
   if (!*out) throw std::runtime_error(file.string() + ": cannot create file");
@@ -61,10 +63,7 @@ SequenceWriter::SequenceWriter(const fs::path& dir, const CameraConfig& camera, 
     throw core::InputError(images, 0, "expected the image folder of an interrupted sequence");
   }
   for (const fs::directory_entry& entry : fs::directory_iterator(images)) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() > 8 && name.compare(name.size() - 8, 8, ".tmp.png") == 0) {
-      fs::remove(entry.path());
-    }
+    if (IsPartialImageName(entry.path().filename().string())) fs::remove(entry.path());
   }
   OpenCsv(dir_ / "cam0" / "data.csv", ImageListHeader(), &cam_csv_);
 }
@@ -88,7 +87,7 @@ void SequenceWriter::AddImage(core::TimestampNs t_ns, const cv::Mat& image) {
   }
   const fs::path file = ImagePath(t_ns);
   // Written whole under a temporary name, then renamed: a file under the final name is complete.
-  const fs::path partial = fs::path(file).replace_extension(".tmp.png");
+  const fs::path partial = fs::path(file).replace_extension(kPartialImageSuffix);
   if (!cv::imwrite(partial.string(), image)) {
     throw std::runtime_error(partial.string() + ": cannot write image");
   }
@@ -112,7 +111,17 @@ void SequenceWriter::AddExistingImage(core::TimestampNs t_ns) {
 }
 
 fs::path SequenceWriter::ImagePath(core::TimestampNs t_ns) const {
-  return dir_ / "cam0" / "data" / (std::to_string(t_ns) + ".png");
+  return dir_ / "cam0" / "data" / ImageFileName(t_ns);
+}
+
+std::string SequenceWriter::ImageFileName(core::TimestampNs t_ns) {
+  return std::to_string(t_ns) + ".png";
+}
+
+bool SequenceWriter::IsPartialImageName(const std::string& file_name) {
+  const std::string suffix = kPartialImageSuffix;
+  return file_name.size() > suffix.size() &&
+         file_name.compare(file_name.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 void SequenceWriter::AddImu(const imu::ImuSample& sample) {

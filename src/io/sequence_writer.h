@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "core/time.h"
 #include "imu/measurement.h"
@@ -44,6 +45,10 @@ class SequenceWriter {
   void AddExistingImage(core::TimestampNs t_ns);
   /// cam0/data/<t_ns>.png, the file an image of that time is written to.
   std::filesystem::path ImagePath(core::TimestampNs t_ns) const;
+  /// "<t_ns>.png": the name of that file.
+  static std::string ImageFileName(core::TimestampNs t_ns);
+  /// True for the temporary name an image has while it is being written ("<t_ns>.tmp.png").
+  static bool IsPartialImageName(const std::string& file_name);
   void AddImu(const imu::ImuSample& sample);
   void AddGroundTruth(const GroundTruthState& state);
   /// Writes everything added so far to disk (std::runtime_error on a write error), e.g. once the

@@ -78,7 +78,7 @@ std::vector<char> Simulator::FindCompleteImages(const fs::path& dir) const {
   const io::CameraConfig camera = camera_config();
   const auto file_of = [&](std::size_t k) {
     return dir / "cam0" / "data" /
-           (std::to_string(scenario_.start_time_ns + image_offsets_ns_[k]) + ".png");
+           io::SequenceWriter::ImageFileName(scenario_.start_time_ns + image_offsets_ns_[k]);
   };
   const auto read = [&](std::size_t k) {
     return fs::is_regular_file(file_of(k)) ? cv::imread(file_of(k).string(), cv::IMREAD_UNCHANGED)
@@ -92,7 +92,7 @@ std::vector<char> Simulator::FindCompleteImages(const fs::path& dir) const {
   for (const fs::directory_entry& e : fs::directory_iterator(dir / "cam0" / "data")) {
     const std::string name = e.path().filename().string();
     if (e.path().extension() == ".png" && !names.count(name) &&
-        name.find(".tmp.") == std::string::npos) {
+        !io::SequenceWriter::IsPartialImageName(name)) {
       throw core::InputError(e.path(), 0,
                              "is not an image time of this scenario (another frame rate, "
                              "exposure or --duration-scale?); resume with the same scenario, or "
