@@ -140,6 +140,9 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
                                     # restarted, 10 left seq11 at 0.35 m (25: 0.06; kept: 0.06)
     final_ba_min_fps: 0.0           # > 0, threaded only: the final BA stops when the run would
                                     # fall below this many frames/s (a real-time budget); 0: none
+    final_ba_visual_noise_px: 2.0   # > 0: the final BA's keypoint noise (px), trusting the IMU
+                                    # more; 0: visual_noise_px (seq10 SE3 ATE 0.150 -> 0.060 m
+                                    # with 2, seq12 the same; docs/BENCHMARKS.md, session 26)
   ba:                               # VI local BA (paper Eq. 5)
     window: 10                      # keyframes optimised with velocity and biases
     max_fixed_keyframes: 200        # covisible keyframes held fixed

@@ -19,6 +19,8 @@ using FrameCallback = std::function<void(const TrackingResult& result, std::size
 /// wall clock from the first one, as a live camera delivers them (with --stride 3, one image
 /// every 0.1 s), so that local mapping has the time it has in flight. A late image is still
 /// processed, never dropped. Off, images go as fast as tracking takes them.
+/// Images are extracted (System::Extract) on a thread of their own, up to two ahead of the one
+/// tracked (in real time, each from its arrival); the results are those of ProcessImage.
 std::size_t FeedSequence(io::SequenceReader* reader, System* system, bool inertial,
                          std::size_t max_images, const FrameCallback& on_frame = {},
                          bool real_time = false);

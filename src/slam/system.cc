@@ -284,6 +284,9 @@ void System::Finish() {
   FullBAStages stages;
   stages.first_stage_iterations = options_.inertial.init.final_ba_first_stage_iterations;
   stages.second_stage_keeps_trust_region = options_.inertial.init.final_ba_keeps_trust_region;
+  if (options_.inertial.init.final_ba_visual_noise_px > 0.0) {
+    stages.visual_noise_px = options_.inertial.init.final_ba_visual_noise_px;
+  }
   const double min_fps = options_.inertial.init.final_ba_min_fps;
   if (min_fps > 0.0 && !mapping_stage_->sequential()) {
     stages.deadline =
@@ -337,6 +340,21 @@ SystemStats System::stats() const {
 
 TrackingResult System::ProcessImage(std::size_t image_index, core::TimestampNs t_ns,
                                     const cv::Mat& gray) {
+  return ProcessExtracted(image_index, t_ns, Extract(gray));
+}
+
+ExtractedImage System::Extract(const cv::Mat& gray) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  ExtractedImage out;
+  out.features.sets.push_back(extractor_.Extract(gray));
+  out.grids.push_back(
+      std::make_shared<feature::FeatureGrid>(camera_, out.features.sets[0].keypoints));
+  out.extraction_ms = MsSince(t0);
+  return out;
+}
+
+TrackingResult System::ProcessExtracted(std::size_t image_index, core::TimestampNs t_ns,
+                                        ExtractedImage extracted) {
   ++stats_.frames;
   if (stats_.frames == 1) {
     first_image_ns_ = t_ns;
@@ -345,15 +363,13 @@ TrackingResult System::ProcessImage(std::size_t image_index, core::TimestampNs t
   UpdateInertial();
   // Tracking looks back at most to its newest keyframe or its initialisation reference.
   if (inertial_) imu_buffer_.EraseBefore(t_ns - 10'000'000'000LL);
-  const auto t0 = std::chrono::steady_clock::now();
   Frame frame;
   frame.image_index = image_index;
   frame.t_ns = t_ns;
-  frame.features.sets.push_back(extractor_.Extract(gray));
-  frame.grids.push_back(
-      std::make_shared<feature::FeatureGrid>(camera_, frame.features.sets[0].keypoints));
+  frame.features = std::move(extracted.features);
+  frame.grids = std::move(extracted.grids);
   frame.ResetAssociations();
-  stats_.extraction_ms.push_back(MsSince(t0));
+  stats_.extraction_ms.push_back(extracted.extraction_ms);
 
   if (options_.tracking.waits_for_mapping) {
     // Outside frame_mutex_: the mapping thread's IMU update may need it to finish.

@@ -94,7 +94,16 @@ struct SystemStats {
   int dead_reckoning_frames = 0;          ///< frames that kept their IMU prediction
 };
 
-/// The monocular panoramic SLAM system: feature extraction and Tracking in the caller's thread,
+/// One image's features and their search grids, as System::Extract computes them: on any
+/// thread, so that the next image is extracted while tracking runs (FeedSequence).
+struct ExtractedImage {
+  feature::FrameFeatures features;
+  std::vector<std::shared_ptr<const feature::FeatureGrid>> grids;
+  double extraction_ms = 0.0;  ///< wall time of the extraction, on whatever thread it ran
+};
+
+/// The monocular panoramic SLAM system: feature extraction (in the caller's thread, or ahead on
+/// another through Extract, as FeedSequence does) and Tracking in the caller's thread,
 /// LocalMapping on its own thread behind a bounded keyframe queue (MappingStage), or inline
 /// after each new keyframe in sequential mode, so that a run gives the same result every
 /// time. When tracking is lost, the map so far is archived and a new one starts.
@@ -110,8 +119,16 @@ class System {
   /// One IMU sample, in time order with the images (visual-inertial mode; ignored otherwise).
   void AddImu(const imu::ImuSample& sample);
 
-  /// Processes one gray ERP image of the camera's size.
+  /// Processes one gray ERP image of the camera's size: Extract, then ProcessExtracted.
   TrackingResult ProcessImage(std::size_t image_index, core::TimestampNs t_ns, const cv::Mat& gray);
+
+  /// The features of one gray ERP image of the camera's size. Thread-safe, and the result does
+  /// not depend on the thread or on the system's state: extracting an image ahead of its turn
+  /// gives every run the result of extracting it in ProcessImage.
+  ExtractedImage Extract(const cv::Mat& gray) const;
+  /// Tracks one image from its extracted features (the rest of ProcessImage).
+  TrackingResult ProcessExtracted(std::size_t image_index, core::TimestampNs t_ns,
+                                  ExtractedImage extracted);
 
   /// Lets local mapping process every queued keyframe and stops its thread; call it after the
   /// last image, before reading the trajectories. Rethrows an error of the mapping thread.

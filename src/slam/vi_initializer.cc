@@ -197,7 +197,7 @@ optimize::BAStats ViInitializer::FullBundleAdjustment(
   ba.second_stage_keeps_trust_region = stages.second_stage_keeps_trust_region;
   ba.deadline = stages.deadline;
   ba.estimate_gravity = options_.full_ba_gravity;
-  ba.visual_noise_px = options_.visual_noise_px;
+  ba.visual_noise_px = stages.visual_noise_px.value_or(options_.visual_noise_px);
   ba.line_delay_s = line_delay_s_;
   ba.num_threads = num_threads;
   map::KeyframeId newest;

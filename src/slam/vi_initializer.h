@@ -23,6 +23,8 @@ struct FullBAStages {
   bool second_stage_keeps_trust_region = false;
   /// Optional wall-clock limit (optimize::BAProblemOptions::deadline).
   std::optional<std::chrono::steady_clock::time_point> deadline;
+  /// Unset: ViInitializerOptions::visual_noise_px (final_ba_visual_noise_px for the last).
+  std::optional<double> visual_noise_px;
 };
 
 struct ViInitializerOptions {
@@ -109,6 +111,14 @@ struct ViInitializerOptions {
   /// reproducible. A real-time budget for a run that must keep pace with the camera; the
   /// trajectory is then that of an unfinished final BA (docs/BENCHMARKS.md, session 25).
   double final_ba_min_fps = 0.0;
+  /// > 0: the final VI BA weighs its observations as this many pixels of noise instead of
+  /// InertialOptions::visual_noise_px, i.e. trusts the IMU more against the whole map (its
+  /// errors are correlated along the tracks, so their count overstates what they know). 0: the
+  /// weight of every other VI BA. Sequential, 2 px against 0.5: SE3 ATE seq02 x0.8 0.638 ->
+  /// 0.489 m, seq10 0.150 -> 0.060 m, aggressive yaw 0.118 -> 0.093 m, seq12 0.251 -> 0.252 m,
+  /// the Sim3 ATE within 0.01 m; 4 px made seq12 worse and every shape (docs/BENCHMARKS.md,
+  /// session 26).
+  double final_ba_visual_noise_px = 2.0;
   /// The full VI BA estimates the gravity direction with the map (see
   /// optimize::ViLocalBAOptions::estimate_gravity).
   bool full_ba_gravity = true;

@@ -45,6 +45,7 @@ TEST(ConfigDefaultsTest, TheViFileShowsTheInertialDefaults) {
             defaults.init.final_ba_first_stage_iterations);
   EXPECT_EQ(read.init.final_ba_keeps_trust_region, defaults.init.final_ba_keeps_trust_region);
   EXPECT_EQ(read.init.final_ba_min_fps, defaults.init.final_ba_min_fps);
+  EXPECT_EQ(read.init.final_ba_visual_noise_px, defaults.init.final_ba_visual_noise_px);
   EXPECT_EQ(read.init.solver.visual_position_sigma_m, defaults.init.solver.visual_position_sigma_m);
   EXPECT_EQ(read.init.solver.max_scale_sigma, defaults.init.solver.max_scale_sigma);
   EXPECT_EQ(read.init.solver.min_keyframes, defaults.init.solver.min_keyframes);

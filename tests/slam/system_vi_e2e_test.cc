@@ -11,6 +11,8 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <vector>
 
 #include "common/temp_path.h"
 #include "eval/evaluate.h"
@@ -124,6 +126,61 @@ TEST_F(SystemViE2E, AFinalViBundleAdjustmentOverTheWholeMapKeepsItMetric) {
 
 TEST_F(SystemViE2E, DoesTheSameWithTheImuInitialisedOnTheMappingThread) {
   ExpectMetricGravityAlignedRun(*dir_, /*sequential=*/false);
+}
+
+// FeedSequence's order of IMU samples and images, each image extracted inline by ProcessImage
+// (as FeedSequence did before it extracted ahead on a thread of its own).
+std::size_t FeedExtractingInline(io::SequenceReader* reader, System* system,
+                                 std::size_t max_images) {
+  std::size_t done = 0;
+  std::optional<io::ImageFrame> pending;
+  const auto process = [&](const io::ImageFrame& image) {
+    system->ProcessImage(image.index, image.t_ns, image.gray);
+    ++done;
+  };
+  io::SequenceEvent event;
+  while (done < max_images && reader->Next(&event)) {
+    if (!event.is_image()) {
+      system->AddImu(event.imu);
+      if (pending && event.imu.t_ns >= pending->t_ns) {
+        process(*pending);
+        pending.reset();
+      }
+      continue;
+    }
+    if (pending) process(*pending);
+    pending = event.image;
+    pending->gray = event.image.gray.clone();
+  }
+  if (pending && done < max_images) process(*pending);
+  return done;
+}
+
+// Extracting ahead moves only the time features are ready: in sequential mode the trajectory
+// is the same to the last bit as with every image extracted inline.
+TEST_F(SystemViE2E, ExtractingAheadGivesTheTrajectoryOfExtractingInline) {
+  constexpr std::size_t kImages = 150;  // 5 s: the two-view start and the IMU initialisation
+  SystemOptions options = LoadSystemOptions(fs::path(PANOAIR_SOURCE_DIR) / "config/erp_vi.yaml");
+  options.sequential = true;
+  options.inertial.init.final_ba_iterations = 0;
+  std::vector<std::vector<io::StampedPose>> runs;
+  for (const bool ahead : {true, false}) {
+    io::SequenceReader reader(*dir_);
+    System system(reader.camera(), reader.imu(), options);
+    const std::size_t done = ahead ? FeedSequence(&reader, &system, true, kImages)
+                                   : FeedExtractingInline(&reader, &system, kImages);
+    EXPECT_EQ(done, kImages);
+    system.Finish();
+    EXPECT_TRUE(system.stats().imu_initialized);
+    runs.push_back(system.FrameTrajectory());
+  }
+  ASSERT_GT(runs[0].size(), 60u);
+  ASSERT_EQ(runs[0].size(), runs[1].size());
+  for (std::size_t i = 0; i < runs[0].size(); ++i) {
+    EXPECT_EQ(runs[0][i].t_ns, runs[1][i].t_ns);
+    EXPECT_EQ(runs[0][i].T_w_b.translation(), runs[1][i].T_w_b.translation()) << i;
+    EXPECT_EQ(runs[0][i].T_w_b.so3().matrix(), runs[1][i].T_w_b.so3().matrix()) << i;
+  }
 }
 
 // --real-time: the k-th image (stride 3: every third) is not handed over before its time after
