@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libopencv-features2d-dev libopencv-dnn-dev libopencv-calib3d-dev libopencv-flann-dev
+  libdeflate-dev  # io: PNG images inflated in one go, 2.5-3x faster than libpng (png_decoder.h)
   # Single-threaded OpenBLAS takes over libblas.so.3 from the generic ATLAS that Ceres pulls
   # in: the final VI BA (CHOLMOD's supernodal factorisation) takes 24 % less time
   # (BM_ViFullBASolve, docs/BENCHMARKS.md); single-threaded keeps --sequential reproducible.

@@ -21,11 +21,15 @@ inline int Hamming256(const std::uint8_t* a, const std::uint8_t* b) {
 
 }  // namespace
 
-int HammingDistance256(const std::uint8_t* a, const std::uint8_t* b) { return Hamming256(a, b); }
-
 // Built twice, the hardware-popcount clone chosen at load time where the CPU has it: the
-// portable bit-trick popcount is several times slower and dominates brute-force matching. The
-// loop sits inside the cloned function so the dispatch is paid once per row, not per pair.
+// portable bit-trick popcount is several times slower and dominates brute-force matching.
+__attribute__((target_clones("popcnt", "default"))) int HammingDistance256(const std::uint8_t* a,
+                                                                           const std::uint8_t* b) {
+  return Hamming256(a, b);
+}
+
+// Here the loop sits inside the cloned function so the dispatch is paid once per row, not per
+// pair.
 __attribute__((target_clones("popcnt", "default"))) void HammingDistances256(
     const std::uint8_t* query, const std::uint8_t* train, std::size_t stride, int n, float* out) {
   for (int j = 0; j < n; ++j) out[j] = static_cast<float>(Hamming256(query, train + j * stride));
@@ -40,12 +44,14 @@ float L2Distance(const float* a, const float* b, int dims) {
   return std::sqrt(sum);
 }
 
-float DescriptorDistance(const cv::Mat& a, int i, const cv::Mat& b, int j, DescriptorType type) {
-  const DescriptorLayout layout = LayoutOf(type);
-  if (layout.binary) {
-    return static_cast<float>(HammingDistance256(a.ptr<std::uint8_t>(i), b.ptr<std::uint8_t>(j)));
+// Cloned as well: projection search and landmark upkeep call this once per pair. ORB is
+// tested first, without LayoutOf's out-of-line switch, as it is the common case.
+__attribute__((target_clones("popcnt", "default"))) float DescriptorDistance(
+    const cv::Mat& a, int i, const cv::Mat& b, int j, DescriptorType type) {
+  if (type == DescriptorType::kOrb || LayoutOf(type).binary) {
+    return static_cast<float>(Hamming256(a.ptr<std::uint8_t>(i), b.ptr<std::uint8_t>(j)));
   }
-  return L2Distance(a.ptr<float>(i), b.ptr<float>(j), layout.cols);
+  return L2Distance(a.ptr<float>(i), b.ptr<float>(j), LayoutOf(type).cols);
 }
 
 }  // namespace panoair::feature

@@ -1,1 +1,1 @@
-panoair_module(NAME io DEPS core camera imu LIBS opencv_core opencv_imgcodecs opencv_imgproc)
+panoair_module(NAME io DEPS core camera imu LIBS opencv_core opencv_imgcodecs opencv_imgproc deflate)

@@ -1,6 +1,7 @@
 #include "map/map.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <memory>
@@ -9,6 +10,28 @@
 #include "feature/descriptor_distance.h"
 
 namespace panoair::map {
+
+void SortUniqueIds(std::vector<LandmarkId>* ids) {
+  if (ids->empty()) return;
+  const auto [lowest, highest] = std::minmax_element(ids->begin(), ids->end());
+  const LandmarkId base = *lowest, range = *highest - *lowest + 1;
+  // Ids are handed out in increasing order, so those of a local map span a few times their
+  // count: one bit each over that span replaces the n log n sort (5 % of a monocular run's CPU
+  // went to sorting them, docs/BENCHMARKS.md, session 27).
+  if (range / 64 > ids->size() + 1024) {
+    std::sort(ids->begin(), ids->end());
+    ids->erase(std::unique(ids->begin(), ids->end()), ids->end());
+    return;
+  }
+  std::vector<std::uint64_t> bits(static_cast<std::size_t>(range / 64 + 1), 0);
+  for (LandmarkId id : *ids) bits[(id - base) / 64] |= std::uint64_t{1} << ((id - base) % 64);
+  ids->clear();
+  for (std::size_t w = 0; w < bits.size(); ++w) {
+    for (std::uint64_t word = bits[w]; word != 0; word &= word - 1) {
+      ids->push_back(base + 64 * w + static_cast<LandmarkId>(std::countr_zero(word)));
+    }
+  }
+}
 
 KeyframeId Map::AddKeyframe(std::unique_ptr<Keyframe> keyframe) {
   const KeyframeId id = next_keyframe_id_++;
@@ -357,19 +380,32 @@ Landmark* Map::mutable_landmark(LandmarkId id) {
 }
 
 std::vector<LandmarkId> Map::LandmarksOf(KeyframeId keyframe, int min_observations) const {
-  std::vector<LandmarkId> out;
-  const Keyframe* kf = this->keyframe(keyframe);
-  if (kf == nullptr) return out;
-  for (const auto& set : kf->landmarks) {
-    for (LandmarkId id : set) {
-      if (id == kNoId) continue;
-      const Landmark* lm = landmark(id);
-      if (lm && !lm->bad && lm->num_observations() >= min_observations) out.push_back(id);
+  return LandmarksOf(std::vector<KeyframeId>{keyframe}, min_observations);
+}
+
+std::vector<LandmarkId> Map::LandmarksOf(const std::vector<KeyframeId>& keyframes,
+                                         int min_observations) const {
+  // Ids first, each landmark looked up once: the keyframes of a local map share most of theirs,
+  // and every lookup walks the landmark tree.
+  std::vector<LandmarkId> ids;
+  for (KeyframeId k : keyframes) {
+    const Keyframe* kf = keyframe(k);
+    if (kf == nullptr) continue;
+    for (const auto& set : kf->landmarks) {
+      for (LandmarkId id : set) {
+        if (id != kNoId) ids.push_back(id);
+      }
     }
   }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
+  SortUniqueIds(&ids);
+  ids.erase(std::remove_if(ids.begin(), ids.end(),
+                           [&](LandmarkId id) {
+                             const Landmark* lm = landmark(id);
+                             return lm == nullptr || lm->bad ||
+                                    lm->num_observations() < min_observations;
+                           }),
+            ids.end());
+  return ids;
 }
 
 }  // namespace panoair::map

@@ -25,6 +25,10 @@ struct MapOptions {
 /// Not internally synchronised: threads take mutex() (shared for reading, unique for
 /// writing) around each use, so one caller can make several calls atomically. Containers are
 /// ordered by id, so every iteration order, and with it every result, is reproducible.
+/// Sorts ids ascending and removes duplicates, as std::sort then std::unique do, in linear
+/// time when they span a range not much larger than their count.
+void SortUniqueIds(std::vector<LandmarkId>* ids);
+
 class Map {
  public:
   explicit Map(const MapOptions& options = {}) : options_(options) {}
@@ -104,6 +108,10 @@ class Map {
   const std::map<LandmarkId, std::unique_ptr<Landmark>>& landmarks() const { return landmarks_; }
   /// Landmarks of `keyframe` (each once) observed by at least min_observations keyframes.
   std::vector<LandmarkId> LandmarksOf(KeyframeId keyframe, int min_observations = 1) const;
+  /// Landmarks of any of `keyframes`, ascending by id, each once, observed by at least
+  /// min_observations keyframes.
+  std::vector<LandmarkId> LandmarksOf(const std::vector<KeyframeId>& keyframes,
+                                      int min_observations = 1) const;
   /// Body pose of a keyframe, also after it was erased: an erased keyframe keeps its pose
   /// relative to its parent at the time, so frames that referenced it follow every later
   /// correction of the map (ORB-SLAM's trajectory bookkeeping). Throws std::out_of_range for

@@ -15,13 +15,7 @@ LocalWindow SelectLocalWindow(const map::Map& map, map::KeyframeId current,
     const map::Keyframe* neighbour = map.keyframe(id);
     if (neighbour != nullptr && !neighbour->bad) window.keyframes.push_back(id);
   }
-  for (map::KeyframeId id : window.keyframes) {
-    const std::vector<map::LandmarkId> seen = map.LandmarksOf(id);
-    window.landmarks.insert(window.landmarks.end(), seen.begin(), seen.end());
-  }
-  std::sort(window.landmarks.begin(), window.landmarks.end());
-  window.landmarks.erase(std::unique(window.landmarks.begin(), window.landmarks.end()),
-                         window.landmarks.end());
+  window.landmarks = map.LandmarksOf(window.keyframes);  // ascending, each once
   return window;
 }
 

@@ -80,15 +80,7 @@ ViBAProblem GatherViBAProblem(const map::Map& map, map::KeyframeId current,
   std::reverse(chain.begin(), chain.end());  // oldest first
 
   // Local landmarks: the non-bad ones the window sees, in id order.
-  std::vector<map::LandmarkId> landmarks;
-  for (map::KeyframeId id : chain) {
-    for (map::LandmarkId lm : map.LandmarksOf(id)) {
-      const map::Landmark* landmark = map.landmark(lm);
-      if (landmark != nullptr && !landmark->bad) landmarks.push_back(lm);
-    }
-  }
-  std::sort(landmarks.begin(), landmarks.end());
-  landmarks.erase(std::unique(landmarks.begin(), landmarks.end()), landmarks.end());
+  const std::vector<map::LandmarkId> landmarks = map.LandmarksOf(chain);
 
   // Fixed covisible keyframes: the other observers, by the number of local landmarks they see.
   std::map<map::KeyframeId, bool> fixed_by_id;  // pose blocks in id order

@@ -466,13 +466,8 @@ int Tracking::TrackLocalMap(Frame* frame) {
     }
     // The local keyframes' landmarks not matched yet, ascending by id. Sorted vectors, not
     // sets: a local map holds ~20 keyframes of ~1000 landmarks each, mostly shared.
-    std::vector<map::LandmarkId> seen;
-    for (map::KeyframeId kf : local_set) {
-      const std::vector<map::LandmarkId> ids = map_->LandmarksOf(kf);
-      seen.insert(seen.end(), ids.begin(), ids.end());
-    }
-    std::sort(seen.begin(), seen.end());
-    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+    const std::vector<map::LandmarkId> seen =
+        map_->LandmarksOf(std::vector<map::KeyframeId>(local_set.begin(), local_set.end()));
     std::sort(matched.begin(), matched.end());
     std::vector<map::LandmarkId> candidates;
     candidates.reserve(seen.size());

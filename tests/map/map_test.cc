@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -52,6 +53,50 @@ TEST(Map, CovisibilityCountsSharedLandmarksBothWays) {
   EXPECT_EQ(map.keyframe(c)->parent, b);
   EXPECT_EQ(map.LandmarksOf(b).size(), 60u);
   EXPECT_EQ(map.LandmarksOf(b, 3).size(), 5u);
+}
+
+TEST(Map, SortUniqueIdsEqualsSortThenUniqueForDenseAndSparseIds) {
+  std::mt19937_64 rng(4);
+  // Spans from a few times the count (the bitmap) to far beyond it (the sort), with
+  // duplicates, around a large base as in a long run.
+  for (const LandmarkId span : {LandmarkId{10}, LandmarkId{3000}, LandmarkId{1} << 40}) {
+    for (const int n : {0, 1, 7, 2000}) {
+      std::vector<LandmarkId> ids(n);
+      for (LandmarkId& id : ids) id = 123456789 + rng() % span;
+      if (n > 1) ids[n - 1] = ids[0];
+      std::vector<LandmarkId> expected = ids;
+      std::sort(expected.begin(), expected.end());
+      expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+      SortUniqueIds(&ids);
+      EXPECT_EQ(ids, expected) << "span " << span << " n " << n;
+    }
+  }
+}
+
+TEST(Map, LandmarksOfManyKeyframesIsTheSortedUnionOfTheirs) {
+  Map map;
+  const KeyframeId a = map.AddKeyframe(MakeKeyframe(50, 1, 0));
+  const KeyframeId b = map.AddKeyframe(MakeKeyframe(50, 2, 1));
+  const KeyframeId c = map.AddKeyframe(MakeKeyframe(50, 3, 2));
+  std::vector<LandmarkId> all;
+  for (int i = 0; i < 50; ++i) {
+    const LandmarkId lm = map.AddLandmark(Eigen::Vector3d(i, 5, 0), i % 2 ? a : c, {0, i});
+    if (i % 3 == 0) map.AddObservation(lm, b, {0, i});
+    all.push_back(lm);
+  }
+  map.EraseLandmark(all[6]);  // seen by c and b: in neither list afterwards
+  for (const int min_obs : {1, 2}) {
+    std::vector<LandmarkId> expected;
+    for (const KeyframeId k : {c, b, a}) {
+      const std::vector<LandmarkId> of_k = map.LandmarksOf(k, min_obs);
+      expected.insert(expected.end(), of_k.begin(), of_k.end());
+    }
+    std::sort(expected.begin(), expected.end());
+    expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+    EXPECT_EQ(map.LandmarksOf(std::vector<KeyframeId>{c, b, a, 999}, min_obs), expected);
+  }
+  EXPECT_EQ(map.LandmarksOf(std::vector<KeyframeId>{a, b, c}).size(), 49u);
+  EXPECT_EQ(map.LandmarksOf(std::vector<KeyframeId>{a, b, c}, 2).size(), 16u);
 }
 
 TEST(Map, ErasingALandmarkUnlinksEveryKeypoint) {
