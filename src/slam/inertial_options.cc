@@ -43,6 +43,7 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
   node.GetInRange("min_keyframes_before_culling", &o->min_keyframes_before_culling, 0, 100000);
   node.GetInRange("keyframe_interval_before_init_s", &o->keyframe_interval_before_init_s, 0.01,
                   10.0);
+  node.Get("tracking_waits_before_init", &o->tracking_waits_before_init);
   node.GetInRange("reintegrate_bias_change", &o->reintegrate_bias_change, 1e-6, 10.0);
   node.GetInRange("visual_noise_px", &o->visual_noise_px, 0.01, 100.0);
   {

@@ -53,6 +53,13 @@ struct InertialOptions {
   /// Until the IMU is initialised a keyframe at least this often, so that the inertial-only
   /// initialisation finds its keyframes within its first seconds.
   double keyframe_interval_before_init_s = 0.2;
+  /// Threaded mode: until the visual-inertial phase starts, tracking waits for local mapping
+  /// (and its initialisation attempt) to finish every keyframe before the next frame, as a live
+  /// camera's 30 Hz lets it. Run faster than the camera, mapping fell behind the young map's
+  /// dense keyframes and the attempts saw fewer of them: the aggressive-yaw flight turned
+  /// metric 2.6-3.9 s after the two-view start instead of 2.2 (sequential and `--real-time`;
+  /// docs/BENCHMARKS.md, session 28). The sequential mode does not wait.
+  bool tracking_waits_before_init = true;
   /// Before the visual-inertial phase, keyframe culling waits until the map holds more keyframes
   /// than this (ORB-SLAM3's Nd = 21; 0: from the start).
   int min_keyframes_before_culling = 21;

@@ -87,6 +87,12 @@ void System::UpdateInertial() {
   RunInertialUpdate(/*concurrent=*/false);
 }
 
+bool System::WaitsForMappingBeforeInit() const {
+  if (!inertial_ || !options_.inertial.tracking_waits_before_init) return false;
+  std::shared_lock lock(map_->mutex());
+  return !map_->imu_initialized();
+}
+
 void System::OnKeyframeMapped() {
   if (!inertial_) return;
   {
@@ -371,8 +377,10 @@ TrackingResult System::ProcessExtracted(std::size_t image_index, core::Timestamp
   frame.ResetAssociations();
   stats_.extraction_ms.push_back(extracted.extraction_ms);
 
-  if (options_.tracking.waits_for_mapping) {
-    // Outside frame_mutex_: the mapping thread's IMU update may need it to finish.
+  // Outside frame_mutex_: the mapping thread's IMU update may need it to finish.
+  if (WaitsForMappingBeforeInit()) {
+    mapping_stage_->WaitForBacklogAtMost(0);
+  } else if (options_.tracking.waits_for_mapping) {
     mapping_stage_->WaitForBacklogAtMost(options_.tracking.max_queued_keyframes);
   }
   std::unique_lock frames(frame_mutex_);

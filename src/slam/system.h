@@ -178,6 +178,9 @@ class System {
   /// keyframe it processed (as ORB-SLAM3's LocalMapping::InitializeIMU): tracking goes on
   /// meanwhile and only waits while the map changes frame.
   void OnKeyframeMapped();
+  /// InertialOptions::tracking_waits_before_init applies: visual-inertial, and the map not yet
+  /// in its visual-inertial phase.
+  bool WaitsForMappingBeforeInit() const;
   /// The IMU initialisation or refinement that is due (visual BA, inertial-only estimate, the
   /// map transformed, full VI BA), with local mapping not running. concurrent: tracking runs
   /// on another thread; it waits (frame_mutex_) for every transform of the map's frame, and

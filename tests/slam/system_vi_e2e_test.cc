@@ -128,6 +128,34 @@ TEST_F(SystemViE2E, DoesTheSameWithTheImuInitialisedOnTheMappingThread) {
   ExpectMetricGravityAlignedRun(*dir_, /*sequential=*/false);
 }
 
+// Until the visual-inertial phase the threaded mode waits for local mapping at each frame
+// (inertial.tracking_waits_before_init), so its initialisation attempts see the keyframes of the
+// sequential mode, the metric start comes at the same image with the same scale, and so does
+// the start of the visual-inertial phase. Fed as fast as the machine goes, without the wait
+// mapping falls behind the young map's dense keyframes and the attempts see others.
+TEST_F(SystemViE2E, TheThreadedModeTurnsMetricWhereTheSequentialModeDoes) {
+  std::vector<SystemStats> runs;
+  for (const bool sequential : {true, false}) {
+    io::SequenceReader reader(*dir_);
+    SystemOptions options = LoadSystemOptions(fs::path(PANOAIR_SOURCE_DIR) / "config/erp_vi.yaml");
+    ASSERT_TRUE(options.inertial.tracking_waits_before_init);
+    options.sequential = sequential;
+    options.inertial.init.final_ba_iterations = 0;
+    System system(reader.camera(), reader.imu(), options);
+    FeedSequence(&reader, &system, true, 150);  // 5 s: through the VI start
+    system.Finish();
+    runs.push_back(system.stats());
+    ASSERT_TRUE(runs.back().imu_initialized);
+  }
+  std::cout << "metric after " << runs[0].imu_init_time_s << " / " << runs[1].imu_init_time_s
+            << " s (sequential / threaded), scale " << runs[0].imu_init_scale << " / "
+            << runs[1].imu_init_scale << ", visual-inertial after " << runs[0].imu_confirm_time_s
+            << " / " << runs[1].imu_confirm_time_s << " s\n";
+  EXPECT_EQ(runs[1].imu_init_time_s, runs[0].imu_init_time_s);
+  EXPECT_NEAR(runs[1].imu_init_scale, runs[0].imu_init_scale, 1e-6 * runs[0].imu_init_scale);
+  EXPECT_EQ(runs[1].imu_confirm_time_s, runs[0].imu_confirm_time_s);
+}
+
 // FeedSequence's order of IMU samples and images, each image extracted inline by ProcessImage
 // (as FeedSequence did before it extracted ahead on a thread of its own).
 std::size_t FeedExtractingInline(io::SequenceReader* reader, System* system,
