@@ -57,9 +57,11 @@ struct InertialOptions {
   /// (and its initialisation attempt) to finish every keyframe before the next frame, as a live
   /// camera's 30 Hz lets it. Run faster than the camera, mapping fell behind the young map's
   /// dense keyframes and the attempts saw fewer of them: the aggressive-yaw flight turned
-  /// metric 2.6-3.9 s after the two-view start instead of 2.2 (sequential and `--real-time`;
-  /// docs/BENCHMARKS.md, session 28). The sequential mode does not wait.
-  bool tracking_waits_before_init = true;
+  /// metric 2.6-3.9 s after the two-view start instead of 2.2 (sequential and `--real-time`).
+  /// Off by default: with it, the aggressive-yaw flight at `--stride 3` lost its track about
+  /// 15 s after the VI start in 4 of 4 threaded runs (without: 0 of 4; sequential: none;
+  /// docs/BENCHMARKS.md, session 28). The sequential mode never waits.
+  bool tracking_waits_before_init = false;
   /// Before the visual-inertial phase, keyframe culling waits until the map holds more keyframes
   /// than this (ORB-SLAM3's Nd = 21; 0: from the start).
   int min_keyframes_before_culling = 21;

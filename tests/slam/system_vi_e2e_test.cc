@@ -128,8 +128,8 @@ TEST_F(SystemViE2E, DoesTheSameWithTheImuInitialisedOnTheMappingThread) {
   ExpectMetricGravityAlignedRun(*dir_, /*sequential=*/false);
 }
 
-// Until the visual-inertial phase the threaded mode waits for local mapping at each frame
-// (inertial.tracking_waits_before_init), so its initialisation attempts see the keyframes of the
+// With inertial.tracking_waits_before_init the threaded mode waits for local mapping at each
+// frame until the visual-inertial phase, so its initialisation attempts see the keyframes of the
 // sequential mode, the metric start comes at the same image with the same scale, and so does
 // the start of the visual-inertial phase. Fed as fast as the machine goes, without the wait
 // mapping falls behind the young map's dense keyframes and the attempts see others.
@@ -138,7 +138,7 @@ TEST_F(SystemViE2E, TheThreadedModeTurnsMetricWhereTheSequentialModeDoes) {
   for (const bool sequential : {true, false}) {
     io::SequenceReader reader(*dir_);
     SystemOptions options = LoadSystemOptions(fs::path(PANOAIR_SOURCE_DIR) / "config/erp_vi.yaml");
-    ASSERT_TRUE(options.inertial.tracking_waits_before_init);
+    options.inertial.tracking_waits_before_init = true;  // off by default (see its comment)
     options.sequential = sequential;
     options.inertial.init.final_ba_iterations = 0;
     System system(reader.camera(), reader.imu(), options);
