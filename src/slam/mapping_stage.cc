@@ -39,11 +39,12 @@ void MappingStage::Submit(map::KeyframeId keyframe) {
     return;
   }
   RethrowError();
-  if (!queue_.Push(keyframe)) {
-    MarkDone(1);
-    return;
-  }
-  abort_.store(true);  // after the push: the thread's check of the queue then sees it
+  // Before the push: the thread pops the keyframe after this store, so the store can only stop
+  // the BA of an earlier keyframe. Stored after the push, it could come late (this thread
+  // preempted by the one it woke) and stop the BA of this very keyframe, which clears the
+  // flag when it starts: threaded runs then differed from one another under CPU load.
+  abort_.store(true);
+  if (!queue_.Push(keyframe)) MarkDone(1);
 }
 
 bool MappingStage::inline_mode() const {

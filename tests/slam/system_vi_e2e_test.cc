@@ -150,7 +150,8 @@ TEST_F(SystemViE2E, TheThreadedModeTurnsMetricWhereTheSequentialModeDoes) {
   std::cout << "metric after " << runs[0].imu_init_time_s << " / " << runs[1].imu_init_time_s
             << " s (sequential / threaded), scale " << runs[0].imu_init_scale << " / "
             << runs[1].imu_init_scale << ", visual-inertial after " << runs[0].imu_confirm_time_s
-            << " / " << runs[1].imu_confirm_time_s << " s\n";
+            << " / " << runs[1].imu_confirm_time_s << " s, aborted BAs " << runs[0].ba_aborted
+            << " / " << runs[1].ba_aborted << "\n";
   EXPECT_EQ(runs[1].imu_init_time_s, runs[0].imu_init_time_s);
   EXPECT_NEAR(runs[1].imu_init_scale, runs[0].imu_init_scale, 1e-6 * runs[0].imu_init_scale);
   EXPECT_EQ(runs[1].imu_confirm_time_s, runs[0].imu_confirm_time_s);
