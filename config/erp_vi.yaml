@@ -97,7 +97,8 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
   tracking_waits_before_init: false  # true, threaded: until the VI phase, each keyframe is mapped
                                     # (and the init tried on it) before the next frame, as at
                                     # 30 Hz; off: --stride 3 lost the aggressive-yaw flight's
-                                    # track in 4 of 4 runs with it (BENCHMARKS, session 28)
+                                    # track in 4 of 4 runs with it, 0 of 2 --real-time
+                                    # (BENCHMARKS, sessions 28-29)
   min_keyframes_before_culling: 21  # ...none culled before it while the map holds <= 21
                                     # (ORB-SLAM3's Nd; culled, the 2 s the init waits for held
                                     # 5 keyframes instead of 10)

@@ -60,7 +60,10 @@ struct InertialOptions {
   /// metric 2.6-3.9 s after the two-view start instead of 2.2 (sequential and `--real-time`).
   /// Off by default: with it, the aggressive-yaw flight at `--stride 3` lost its track about
   /// 15 s after the VI start in 4 of 4 threaded runs (without: 0 of 4; sequential: none;
-  /// docs/BENCHMARKS.md, session 28). The sequential mode never waits.
+  /// docs/BENCHMARKS.md, session 28). Fed faster than the camera, local mapping then stays
+  /// busy through the VI phase with its queue full, only the 1 s keyframes get in, and the
+  /// tracked points fall from 240 to 33 in 5 s; with `--real-time` 2 of 2 runs kept one map
+  /// (session 29). The sequential mode never waits.
   bool tracking_waits_before_init = false;
   /// Before the visual-inertial phase, keyframe culling waits until the map holds more keyframes
   /// than this (ORB-SLAM3's Nd = 21; 0: from the start).

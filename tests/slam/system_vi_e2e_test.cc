@@ -152,6 +152,9 @@ TEST_F(SystemViE2E, TheThreadedModeTurnsMetricWhereTheSequentialModeDoes) {
             << runs[1].imu_init_scale << ", visual-inertial after " << runs[0].imu_confirm_time_s
             << " / " << runs[1].imu_confirm_time_s << " s, aborted BAs " << runs[0].ba_aborted
             << " / " << runs[1].ba_aborted << "\n";
+  // Tracking waited before each frame, so no keyframe arrived during a visual BA and none
+  // stopped one (a keyframe stopping its own BA made the scales differ under load).
+  EXPECT_EQ(runs[1].ba_aborted, 0);
   EXPECT_EQ(runs[1].imu_init_time_s, runs[0].imu_init_time_s);
   EXPECT_NEAR(runs[1].imu_init_scale, runs[0].imu_init_scale, 1e-6 * runs[0].imu_init_scale);
   EXPECT_EQ(runs[1].imu_confirm_time_s, runs[0].imu_confirm_time_s);
