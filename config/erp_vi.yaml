@@ -99,6 +99,11 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
                                     # 30 Hz; off: --stride 3 lost the aggressive-yaw flight's
                                     # track in 4 of 4 runs with it, 0 of 2 --real-time
                                     # (BENCHMARKS, sessions 28-29)
+  max_mapping_lag_s: 0              # > 0, threaded: wait while a keyframe taken more than this
+                                    # much flight time before the frame is still being mapped
+                                    # (an IMU refinement takes 0.4-1.8 s); 0.5: metric ~0.5 s
+                                    # sooner, ATE no better, 25-35 % fewer frames/s; --real-time
+                                    # sets 0 (BENCHMARKS, session 30)
   min_keyframes_before_culling: 21  # ...none culled before it while the map holds <= 21
                                     # (ORB-SLAM3's Nd; culled, the 2 s the init waits for held
                                     # 5 keyframes instead of 10)

@@ -79,6 +79,8 @@ void WarnAboutImuCoverage(const io::SequenceReader& reader) {
 void RunSlam(const RunArgs& args) {
   slam::SystemOptions options = slam::LoadSystemOptions(args.config);
   options.sequential = args.sequential;
+  // Paced by the camera, tracking must not wait for mapping (InertialOptions).
+  if (args.real_time) options.inertial.max_mapping_lag_s = 0.0;
   io::SequenceReaderOptions reader_options;
   reader_options.stride = args.stride;
   reader_options.prefetch_images = 4;  // PNG decoding off the tracking thread
@@ -189,6 +191,9 @@ void RunSlam(const RunArgs& args) {
     imu["bias_gyro"] = {st.bias.gyro.x(), st.bias.gyro.y(), st.bias.gyro.z()};
     imu["bias_accel"] = {st.bias.accel.x(), st.bias.accel.y(), st.bias.accel.z()};
     imu["dead_reckoning_frames"] = st.dead_reckoning_frames;
+    // Threaded: frames that waited for mapping (inertial.max_mapping_lag_s), and for how long.
+    imu["mapping_lag_waits"] = st.mapping_lag_waits;
+    imu["mapping_lag_wait_s"] = 1e-3 * st.mapping_lag_wait_ms;
     imu["final_vi_ba_keyframes"] = st.final_vi_ba_keyframes;  // 0: none ran
     imu["final_vi_ba_time_limited"] = st.final_vi_ba_time_limited;
   }
@@ -231,7 +236,8 @@ void AddRunCommand(CLI::App& root) {
                 "also write OUTPUT/landmarks.txt: x y z, observations, first observer's time (s)");
   sub->add_flag("--real-time", args->real_time,
                 "hand images over at the camera's rate (its timestamps on the wall clock), as a "
-                "live camera does: with --stride 3, 10 images/s; a late image is still processed");
+                "live camera does: with --stride 3, 10 images/s; a late image is still processed, "
+                "and tracking never waits for mapping (inertial.max_mapping_lag_s: 0)");
   sub->callback([args] { RunSlam(*args); });
 }
 

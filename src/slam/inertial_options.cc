@@ -14,6 +14,7 @@ void InertialOptions::Check() const {
   if (!(reintegrate_bias_change > 0)) {
     throw std::invalid_argument("inertial.reintegrate_bias_change must be > 0");
   }
+  if (!(max_mapping_lag_s >= 0)) throw std::invalid_argument("inertial.max_mapping_lag_s >= 0");
 }
 
 void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
@@ -44,6 +45,7 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
   node.GetInRange("keyframe_interval_before_init_s", &o->keyframe_interval_before_init_s, 0.01,
                   10.0);
   node.Get("tracking_waits_before_init", &o->tracking_waits_before_init);
+  node.GetInRange("max_mapping_lag_s", &o->max_mapping_lag_s, 0.0, 3600.0);
   node.GetInRange("reintegrate_bias_change", &o->reintegrate_bias_change, 1e-6, 10.0);
   node.GetInRange("visual_noise_px", &o->visual_noise_px, 0.01, 100.0);
   {

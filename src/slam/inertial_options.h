@@ -65,6 +65,17 @@ struct InertialOptions {
   /// tracked points fall from 240 to 33 in 5 s; with `--real-time` 2 of 2 runs kept one map
   /// (session 29). The sequential mode never waits.
   bool tracking_waits_before_init = false;
+  /// Threaded mode: before each frame, tracking waits while a keyframe taken more than this
+  /// many seconds (flight time) before the frame is still queued or being mapped, with its
+  /// IMU update; 0: never. Fed faster than the camera, tracking otherwise runs seconds of the
+  /// flight ahead of a long mapping step (an IMU refinement with its full VI BA takes 0.4-1.8 s
+  /// of wall time), tracking meanwhile against a stale local map and leaving the mapping
+  /// thread only the 1 s keyframes. `panoair run --real-time` sets 0: a live camera does not
+  /// wait. The sequential mode never waits. 0 by default: at 0.5 s the map turned metric
+  /// earlier (aggressive yaw 2.3-2.5 s after the two-view start instead of 2.8-3.0) but the
+  /// ATE was no better on five flights and throughput fell by a quarter to a third
+  /// (docs/BENCHMARKS.md, session 30).
+  double max_mapping_lag_s = 0.0;
   /// Before the visual-inertial phase, keyframe culling waits until the map holds more keyframes
   /// than this (ORB-SLAM3's Nd = 21; 0: from the start).
   int min_keyframes_before_culling = 21;

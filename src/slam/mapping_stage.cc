@@ -26,12 +26,13 @@ MappingStage::~MappingStage() {
   }
 }
 
-void MappingStage::Submit(map::KeyframeId keyframe) {
+void MappingStage::Submit(map::KeyframeId keyframe, core::TimestampNs t_ns) {
   bool inline_mode = false;
   {
     std::lock_guard lock(mutex_);
     inline_mode = options_.sequential || finished_;
     ++submitted_;
+    pending_t_ns_.push_back(t_ns);
   }
   if (inline_mode) {
     Process(keyframe, nullptr);
@@ -44,7 +45,7 @@ void MappingStage::Submit(map::KeyframeId keyframe) {
   // preempted by the one it woke) and stop the BA of this very keyframe, which clears the
   // flag when it starts: threaded runs then differed from one another under CPU load.
   abort_.store(true);
-  if (!queue_.Push(keyframe)) MarkDone(1);
+  if (!queue_.Push(keyframe)) MarkDone(1, /*newest=*/true);
 }
 
 bool MappingStage::inline_mode() const {
@@ -63,6 +64,15 @@ void MappingStage::WaitForBacklogAtMost(std::size_t max_pending) {
   done_cv_.wait(lock, [&] { return submitted_ - done_ <= max_pending; });
 }
 
+bool MappingStage::WaitForKeyframesTakenBefore(core::TimestampNs t_ns) {
+  std::unique_lock lock(mutex_);
+  if (options_.sequential || finished_) return false;
+  auto older_done = [&] { return pending_t_ns_.empty() || pending_t_ns_.front() >= t_ns; };
+  if (older_done()) return false;
+  done_cv_.wait(lock, older_done);
+  return true;
+}
+
 void MappingStage::Drain() {
   {
     std::unique_lock lock(mutex_);
@@ -72,7 +82,7 @@ void MappingStage::Drain() {
 }
 
 void MappingStage::Reset() {
-  MarkDone(queue_.Clear());
+  MarkDone(queue_.Clear(), /*newest=*/true);
   abort_.store(true);
   {
     std::unique_lock lock(mutex_);
@@ -125,10 +135,17 @@ void MappingStage::Process(map::KeyframeId keyframe, std::atomic<bool>* abort) {
   history_.push_back(mapping_->last_stats());
 }
 
-void MappingStage::MarkDone(std::size_t n) {
+void MappingStage::MarkDone(std::size_t n, bool newest) {
   if (n == 0) return;
   std::lock_guard lock(mutex_);
   done_ += n;
+  for (std::size_t i = 0; i < n && !pending_t_ns_.empty(); ++i) {
+    if (newest) {
+      pending_t_ns_.pop_back();
+    } else {
+      pending_t_ns_.pop_front();
+    }
+  }
   done_cv_.notify_all();
 }
 

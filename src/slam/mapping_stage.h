@@ -3,12 +3,14 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
+#include <deque>
 #include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
 
+#include "core/time.h"
 #include "map/ids.h"
 #include "slam/bounded_queue.h"
 #include "slam/local_mapping.h"
@@ -45,8 +47,9 @@ class MappingStage {
   MappingStage(const MappingStage&) = delete;
   MappingStage& operator=(const MappingStage&) = delete;
 
-  /// Hands over `keyframe`, already in the map with its tracked observations linked.
-  void Submit(map::KeyframeId keyframe);
+  /// Hands over `keyframe`, taken at `t_ns`, already in the map with its tracked
+  /// observations linked.
+  void Submit(map::KeyframeId keyframe, core::TimestampNs t_ns);
   /// Nothing queued and nothing being processed (always true in sequential mode).
   bool Idle() const;
   /// Keyframes waiting, not counting the one being processed.
@@ -54,6 +57,9 @@ class MappingStage {
   /// Waits while more than `max_pending` keyframes are submitted and not done (the one being
   /// processed, with its IMU update, counts). Returns at once inline.
   void WaitForBacklogAtMost(std::size_t max_pending);
+  /// Waits while a keyframe taken before `t_ns` is submitted and not done (with its IMU
+  /// update); true if it had to. Returns false at once inline.
+  bool WaitForKeyframesTakenBefore(core::TimestampNs t_ns);
   /// Asks a running local BA to stop at its next iteration (ORB-SLAM InterruptBA).
   void InterruptBA() { abort_.store(true); }
   /// Waits until every submitted keyframe is processed; rethrows a mapping-thread exception.
@@ -73,7 +79,8 @@ class MappingStage {
  private:
   void Run();
   void Process(map::KeyframeId keyframe, std::atomic<bool>* abort);
-  void MarkDone(std::size_t n);
+  /// n more keyframes done: the oldest pending ones, or the newest (dropped from the queue).
+  void MarkDone(std::size_t n, bool newest = false);
   void RethrowError();
 
   LocalMapping* mapping_;
@@ -85,7 +92,8 @@ class MappingStage {
   mutable std::mutex mutex_;  // guards the members below
   std::condition_variable done_cv_;
   std::size_t submitted_ = 0;
-  std::size_t done_ = 0;  // processed, skipped or dropped
+  std::size_t done_ = 0;                        // processed, skipped or dropped
+  std::deque<core::TimestampNs> pending_t_ns_;  // of the submitted keyframes not done, in order
   std::vector<LocalMappingStats> history_;
   std::exception_ptr error_;
   bool finished_ = false;

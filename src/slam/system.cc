@@ -383,6 +383,14 @@ TrackingResult System::ProcessExtracted(std::size_t image_index, core::Timestamp
   } else if (options_.tracking.waits_for_mapping) {
     mapping_stage_->WaitForBacklogAtMost(options_.tracking.max_queued_keyframes);
   }
+  if (inertial_ && options_.inertial.max_mapping_lag_s > 0.0) {
+    const auto wait_start = std::chrono::steady_clock::now();
+    if (mapping_stage_->WaitForKeyframesTakenBefore(
+            t_ns - static_cast<core::TimestampNs>(1e9 * options_.inertial.max_mapping_lag_s))) {
+      ++stats_.mapping_lag_waits;
+      stats_.mapping_lag_wait_ms += MsSince(wait_start);
+    }
+  }
   std::unique_lock frames(frame_mutex_);
   const auto t1 = std::chrono::steady_clock::now();
   TrackingResult result = tracking_->Track(&frame);
@@ -420,8 +428,18 @@ TrackingResult System::ProcessExtracted(std::size_t image_index, core::Timestamp
     std::shared_lock lock(map_->mutex());
     record.reference = map_->last_keyframe();
     record.reference_t_ns = map_->keyframe(record.reference)->t_ns;
-    record.T_ref_b = map_->KeyframePose(record.reference).Inverse() * *result.T_w_b;
-    if (result.new_keyframe) LinkRecordsToNextKeyframe(record.reference);
+    if (result.new_keyframe) {
+      // The frame is that keyframe. Local mapping may have moved the keyframe since it was
+      // made from the frame's tracked pose (inline in sequential mode, before Track returned;
+      // on its thread, by a race), and with it the keyframes and points around it: relative to
+      // the keyframe's pose now, the frame would carry that move backwards forever (the
+      // sequential night_very_dark run: keyframes moved 0.3-2.1 m by their first VI BA, their
+      // frames as far off in the trajectory).
+      record.T_ref_b = core::SE3();
+      LinkRecordsToNextKeyframe(record.reference);
+    } else {
+      record.T_ref_b = map_->KeyframePose(record.reference).Inverse() * *result.T_w_b;
+    }
     records_.push_back(record);
   } else {
     ++stats_.lost;
@@ -439,7 +457,8 @@ void System::LinkRecordsToNextKeyframe(map::KeyframeId next) {
     if (r.reference == next || r.reference_t_ns >= kf->t_ns) continue;
     r.next = next;
     r.next_t_ns = kf->t_ns;
-    // The frame where the map has it now, relative to the new keyframe as tracked.
+    // The frame where the map has it now, relative to the new keyframe where the map has it
+    // now: a local BA that already ran on it (sequential mode) moved both together.
     r.T_next_b = kf->T_w_b.Inverse() * map_->KeyframePose(r.reference) * r.T_ref_b;
   }
   first_record_without_next_ = records_.size();

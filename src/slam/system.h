@@ -92,6 +92,10 @@ struct SystemStats {
   std::vector<double> imu_refine_scales;  ///< scale correction of each refinement (~1)
   imu::ImuBias bias;                      ///< of the newest keyframe at the end
   int dead_reckoning_frames = 0;          ///< frames that kept their IMU prediction
+  /// Frames that waited for local mapping (inertial.max_mapping_lag_s), and the wall time of
+  /// those waits.
+  int mapping_lag_waits = 0;
+  double mapping_lag_wait_ms = 0;
 };
 
 /// One image's features and their search grids, as System::Extract computes them: on any

@@ -261,7 +261,7 @@ TrackingResult Tracking::TryInitialize(Frame* frame) {
       frame->landmarks[0][i] = k1->landmarks[0][i];
     }
   }
-  mapping_->Submit(kf1);
+  mapping_->Submit(kf1, frame->t_ns);
 
   // Constant-velocity start: the reference-to-current motion spread over the frames between.
   const double frames = static_cast<double>(frame->image_index - init_reference_->image_index);
@@ -591,7 +591,7 @@ map::KeyframeId Tracking::CreateKeyframe(const Frame& frame) {
       map_->AddObservation(lm, id, {0, static_cast<int>(i)});
     }
   }
-  mapping_->Submit(id);
+  mapping_->Submit(id, frame.t_ns);
   reference_keyframe_ = id;
   last_keyframe_image_ = frame.image_index;
   last_keyframe_t_ns_ = frame.t_ns;

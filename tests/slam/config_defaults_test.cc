@@ -23,6 +23,7 @@ TEST(ConfigDefaultsTest, TheViFileShowsTheInertialDefaults) {
   EXPECT_EQ(read.max_keyframe_gap_s, defaults.max_keyframe_gap_s);
   EXPECT_EQ(read.keyframe_interval_before_init_s, defaults.keyframe_interval_before_init_s);
   EXPECT_EQ(read.tracking_waits_before_init, defaults.tracking_waits_before_init);
+  EXPECT_EQ(read.max_mapping_lag_s, defaults.max_mapping_lag_s);
   EXPECT_EQ(read.min_keyframes_before_culling, defaults.min_keyframes_before_culling);
   EXPECT_EQ(read.init.solver.model_position_offsets, defaults.init.solver.model_position_offsets);
   EXPECT_EQ(read.dead_reckoning_s, defaults.dead_reckoning_s);

@@ -83,12 +83,12 @@ TEST(MappingStage, ThreadedStageProcessesEverySubmittedKeyframeBeforeFinishRetur
   MappingStageOptions options;
   options.sequential = false;
   MappingStage stage(&mapping, options);
-  for (int i = 0; i < 5; ++i) stage.Submit(s.id);
+  for (int i = 0; i < 5; ++i) stage.Submit(s.id, 0);
   stage.Finish();
   EXPECT_TRUE(stage.Idle());
   EXPECT_EQ(stage.history().size(), 5u);
-  stage.Finish();      // idempotent
-  stage.Submit(s.id);  // after Finish: inline
+  stage.Finish();         // idempotent
+  stage.Submit(s.id, 0);  // after Finish: inline
   EXPECT_EQ(stage.history().size(), 6u);
 }
 
@@ -98,10 +98,10 @@ TEST(MappingStage, SequentialStageProcessesInlineAndSkipsErasedKeyframes) {
   MappingStageOptions options;
   options.sequential = true;
   MappingStage stage(&mapping, options);
-  stage.Submit(s.id);
+  stage.Submit(s.id, 0);
   EXPECT_EQ(stage.history().size(), 1u);
   EXPECT_TRUE(stage.Idle());
-  stage.Submit(s.id + 100);  // not in the map (as if culled while queued): skipped
+  stage.Submit(s.id + 100, 0);  // not in the map (as if culled while queued): skipped
   EXPECT_EQ(stage.history().size(), 1u);
   EXPECT_TRUE(stage.Idle());
 }
@@ -110,11 +110,11 @@ TEST(MappingStage, ResetAndDrainLeaveTheStageIdle) {
   OneKeyframeMap s;
   LocalMapping mapping(s.map.get(), s.camera, core::SE3(), LocalMappingOptions{});
   MappingStage stage(&mapping, MappingStageOptions{});
-  for (int i = 0; i < 3; ++i) stage.Submit(s.id);
+  for (int i = 0; i < 3; ++i) stage.Submit(s.id, 0);
   stage.Drain();
   EXPECT_TRUE(stage.Idle());
   EXPECT_EQ(stage.history().size(), 3u);
-  for (int i = 0; i < 3; ++i) stage.Submit(s.id);
+  for (int i = 0; i < 3; ++i) stage.Submit(s.id, 0);
   stage.Reset();
   EXPECT_TRUE(stage.Idle());
   EXPECT_LE(stage.history().size(), 6u);
@@ -135,7 +135,7 @@ TEST(MappingStage, WaitForBacklogReturnsOnlyOnceEnoughKeyframesAreDone) {
     cv.wait(lock, [&] { return released; });
   };
   MappingStage stage(&mapping, options);
-  for (int i = 0; i < 3; ++i) stage.Submit(s.id);  // one in process, two queued
+  for (int i = 0; i < 3; ++i) stage.Submit(s.id, 0);  // one in process, two queued
   std::atomic<bool> returned{false};
   std::size_t processed_at_return = 0;
   std::thread tracker([&] {
@@ -160,6 +160,65 @@ TEST(MappingStage, WaitForBacklogReturnsOnlyOnceEnoughKeyframesAreDone) {
   MappingStage inline_stage(&mapping, inline_options);
   inline_stage.WaitForBacklogAtMost(0);  // nothing is ever pending inline: returns at once
   EXPECT_TRUE(inline_stage.Idle());
+}
+
+TEST(MappingStage, WaitForKeyframesTakenBeforeReturnsOnceTheOlderOnesAreDone) {
+  OneKeyframeMap s;
+  LocalMapping mapping(s.map.get(), s.camera, core::SE3(), LocalMappingOptions{});
+  // Each keyframe's IMU update (after_keyframe) waits for a permit: keyframes finish one by
+  // one, when the test says so.
+  std::mutex m;
+  std::condition_variable cv;
+  int permits = 0;
+  MappingStageOptions options;
+  options.queue_capacity = 3;
+  options.after_keyframe = [&] {
+    std::unique_lock lock(m);
+    cv.wait(lock, [&] { return permits > 0; });
+    --permits;
+  };
+  auto permit = [&](int n) {
+    {
+      std::lock_guard lock(m);
+      permits += n;
+    }
+    cv.notify_all();
+  };
+  MappingStage stage(&mapping, options);
+  constexpr core::TimestampNs kSecond = 1'000'000'000;
+  for (int i = 1; i <= 3; ++i) stage.Submit(s.id, i * kSecond);  // taken at 1, 2 and 3 s
+  EXPECT_FALSE(stage.WaitForKeyframesTakenBefore(kSecond));      // none taken before 1 s
+
+  std::atomic<bool> returned{false};
+  std::size_t processed_at_return = 0;
+  bool waited = false;
+  std::thread tracker([&] {
+    waited = stage.WaitForKeyframesTakenBefore(2 * kSecond + 1);  // the 1 s and 2 s ones
+    processed_at_return = stage.history().size();
+    returned = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_FALSE(returned) << "returned while the 1 s keyframe was being mapped";
+  permit(1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_FALSE(returned) << "returned while the 2 s keyframe was pending";
+  permit(1);
+  tracker.join();
+  EXPECT_TRUE(waited);
+  EXPECT_GE(processed_at_return, 2u);  // the 3 s one may be mapped, waiting for its permit
+  permit(1);
+  stage.Finish();
+  EXPECT_EQ(stage.history().size(), 3u);
+  EXPECT_FALSE(stage.WaitForKeyframesTakenBefore(10 * kSecond));  // finished
+
+  // A reset drops the queued keyframes (the newest): nothing older stays pending.
+  MappingStage reset_stage(&mapping, options);
+  for (int i = 1; i <= 3; ++i) reset_stage.Submit(s.id, i * kSecond);
+  std::thread resetter([&] { reset_stage.Reset(); });
+  permit(3);
+  resetter.join();
+  EXPECT_FALSE(reset_stage.WaitForKeyframesTakenBefore(10 * kSecond));
+  EXPECT_TRUE(reset_stage.Idle());
 }
 
 }  // namespace

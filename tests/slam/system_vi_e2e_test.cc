@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -45,6 +46,26 @@ class SystemViE2E : public ::testing::Test {
 };
 fs::path* SystemViE2E::dir_ = nullptr;
 
+// A frame that became a keyframe is output where its keyframe is, however far local mapping
+// moved that keyframe from the frame's tracked pose (inline in sequential mode, before Track
+// returned). Before the fix the frame kept the inverse of that move: 0.3-2.1 m on the very dark
+// night flight (docs/BENCHMARKS.md, session 30).
+void ExpectKeyframeFramesAtTheirKeyframes(const std::vector<io::StampedPose>& frames,
+                                          const std::vector<io::StampedPose>& keyframes) {
+  std::size_t checked = 0;
+  double worst_m = 0;
+  for (const io::StampedPose& kf : keyframes) {
+    for (const io::StampedPose& f : frames) {
+      if (f.t_ns != kf.t_ns) continue;
+      ++checked;
+      worst_m = std::max(worst_m, (f.T_w_b.translation() - kf.T_w_b.translation()).norm());
+      EXPECT_LT((f.T_w_b.so3().Inverse() * kf.T_w_b.so3()).Angle(), 1e-9) << "at " << kf.t_ns;
+    }
+  }
+  EXPECT_EQ(checked, keyframes.size()) << "a keyframe without its frame in the trajectory";
+  EXPECT_LT(worst_m, 1e-9) << "a keyframe's frame off its keyframe";
+}
+
 // The whole check, for local mapping inline (sequential) or on its own thread, where the IMU
 // initialisation and refinements run too while tracking goes on; optionally with the VI BA over
 // the whole map at the end (inertial.init.final_ba_iterations). Returns the SE3 ATE (m).
@@ -67,6 +88,7 @@ double ExpectMetricGravityAlignedRun(const fs::path& dir, bool sequential,
   if (final_ba_iterations > 0) {  // every keyframe but the map's first, which holds the gauge
     EXPECT_EQ(stats.final_vi_ba_keyframes + 1, static_cast<int>(system.num_keyframes()));
   }
+  ExpectKeyframeFramesAtTheirKeyframes(frames, system.KeyframeTrajectory());
   if (!stats.imu_initialized) {
     ADD_FAILURE() << "the IMU was not initialised";
     return 1e9;
