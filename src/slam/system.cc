@@ -428,18 +428,18 @@ TrackingResult System::ProcessExtracted(std::size_t image_index, core::Timestamp
     std::shared_lock lock(map_->mutex());
     record.reference = map_->last_keyframe();
     record.reference_t_ns = map_->keyframe(record.reference)->t_ns;
-    if (result.new_keyframe) {
-      // The frame is that keyframe. Local mapping may have moved the keyframe since it was
+    if (result.new_keyframe && record.reference_t_ns == t_ns) {
+      // The frame is that keyframe (not yet culled). Local mapping may have moved it since it was
       // made from the frame's tracked pose (inline in sequential mode, before Track returned;
       // on its thread, by a race), and with it the keyframes and points around it: relative to
       // the keyframe's pose now, the frame would carry that move backwards forever (the
       // sequential night_very_dark run: keyframes moved 0.3-2.1 m by their first VI BA, their
       // frames as far off in the trajectory).
       record.T_ref_b = core::SE3();
-      LinkRecordsToNextKeyframe(record.reference);
     } else {
       record.T_ref_b = map_->KeyframePose(record.reference).Inverse() * *result.T_w_b;
     }
+    if (result.new_keyframe) LinkRecordsToNextKeyframe(record.reference);
     records_.push_back(record);
   } else {
     ++stats_.lost;
