@@ -102,7 +102,7 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
   max_mapping_lag_s: 0              # > 0, threaded: wait while a keyframe taken more than this
                                     # much flight time before the frame is still being mapped
                                     # (an IMU refinement takes 0.4-1.8 s); 0.5: metric ~0.5 s
-                                    # sooner, ATE no better, 25-35 % fewer frames/s; --real-time
+                                    # sooner, ATE no better, 20-33 % fewer frames/s; --real-time
                                     # sets 0 (BENCHMARKS, session 30)
   min_keyframes_before_culling: 21  # ...none culled before it while the map holds <= 21
                                     # (ORB-SLAM3's Nd; culled, the 2 s the init waits for held

@@ -73,7 +73,7 @@ struct InertialOptions {
   /// thread only the 1 s keyframes. `panoair run --real-time` sets 0: a live camera does not
   /// wait. The sequential mode never waits. 0 by default: at 0.5 s the map turned metric
   /// earlier (aggressive yaw 2.3-2.5 s after the two-view start instead of 2.8-3.0) but the
-  /// ATE was no better on five flights and throughput fell by a quarter to a third
+  /// ATE was no better on six flights and throughput fell by up to a third
   /// (docs/BENCHMARKS.md, session 30).
   double max_mapping_lag_s = 0.0;
   /// Before the visual-inertial phase, keyframe culling waits until the map holds more keyframes
