@@ -31,7 +31,6 @@ void MappingStage::Submit(map::KeyframeId keyframe, core::TimestampNs t_ns) {
   {
     std::lock_guard lock(mutex_);
     inline_mode = options_.sequential || finished_;
-    ++submitted_;
     pending_t_ns_.push_back(t_ns);
   }
   if (inline_mode) {
@@ -55,13 +54,13 @@ bool MappingStage::inline_mode() const {
 
 bool MappingStage::Idle() const {
   std::lock_guard lock(mutex_);
-  return done_ == submitted_;
+  return pending_t_ns_.empty();
 }
 
 void MappingStage::WaitForBacklogAtMost(std::size_t max_pending) {
   std::unique_lock lock(mutex_);
   if (options_.sequential || finished_) return;
-  done_cv_.wait(lock, [&] { return submitted_ - done_ <= max_pending; });
+  done_cv_.wait(lock, [&] { return pending_t_ns_.size() <= max_pending; });
 }
 
 bool MappingStage::WaitForKeyframesTakenBefore(core::TimestampNs t_ns) {
@@ -76,7 +75,7 @@ bool MappingStage::WaitForKeyframesTakenBefore(core::TimestampNs t_ns) {
 void MappingStage::Drain() {
   {
     std::unique_lock lock(mutex_);
-    done_cv_.wait(lock, [this] { return done_ == submitted_; });
+    done_cv_.wait(lock, [this] { return pending_t_ns_.empty(); });
   }
   RethrowError();
 }
@@ -86,7 +85,7 @@ void MappingStage::Reset() {
   abort_.store(true);
   {
     std::unique_lock lock(mutex_);
-    done_cv_.wait(lock, [this] { return done_ == submitted_; });
+    done_cv_.wait(lock, [this] { return pending_t_ns_.empty(); });
   }
   mapping_->Reset();
   RethrowError();
@@ -138,7 +137,6 @@ void MappingStage::Process(map::KeyframeId keyframe, std::atomic<bool>* abort) {
 void MappingStage::MarkDone(std::size_t n, bool newest) {
   if (n == 0) return;
   std::lock_guard lock(mutex_);
-  done_ += n;
   for (std::size_t i = 0; i < n && !pending_t_ns_.empty(); ++i) {
     if (newest) {
       pending_t_ns_.pop_back();

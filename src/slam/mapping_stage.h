@@ -91,9 +91,9 @@ class MappingStage {
 
   mutable std::mutex mutex_;  // guards the members below
   std::condition_variable done_cv_;
-  std::size_t submitted_ = 0;
-  std::size_t done_ = 0;                        // processed, skipped or dropped
-  std::deque<core::TimestampNs> pending_t_ns_;  // of the submitted keyframes not done, in order
+  // Times of the keyframes submitted and not yet done (processed, skipped or dropped), oldest
+  // first: the backlog is its size.
+  std::deque<core::TimestampNs> pending_t_ns_;
   std::vector<LocalMappingStats> history_;
   std::exception_ptr error_;
   bool finished_ = false;
