@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "feature/descriptor_distance.h"
 
@@ -168,15 +169,24 @@ void Map::EraseKeyframe(KeyframeId keyframe) {
       if (parent) parent->children.insert(child_id);
     }
   }
-  if (parent) {
-    parent->children.erase(keyframe);
-    erased_[keyframe] = {parent->id, parent->T_w_b.Inverse() * kf->T_w_b};
-  } else if (it != keyframes_.begin()) {
-    // Not yet in the spanning tree (culled before local mapping connected it): frames that
-    // referenced it follow the newest older keyframe instead, so KeyframePose still answers.
-    const Keyframe* anchor = std::prev(it)->second.get();
-    erased_[keyframe] = {anchor->id, anchor->T_w_b.Inverse() * kf->T_w_b};
+  if (parent) parent->children.erase(keyframe);
+  // KeyframePose keeps answering for it, from the keyframes before and after it in time.
+  ErasedKeyframe erased;
+  const Keyframe* older = it != keyframes_.begin() ? std::prev(it)->second.get() : nullptr;
+  const Keyframe* newer = std::next(it) != keyframes_.end() ? std::next(it)->second.get() : nullptr;
+  if (older != nullptr) {
+    erased.older = older->id;
+    erased.T_older_erased = older->T_w_b.Inverse() * kf->T_w_b;
   }
+  if (newer != nullptr) {
+    erased.newer = newer->id;
+    erased.T_newer_erased = newer->T_w_b.Inverse() * kf->T_w_b;
+  }
+  if (older != nullptr && newer != nullptr) {
+    const double span = static_cast<double>(newer->t_ns - older->t_ns);
+    erased.newer_weight = span > 0.0 ? static_cast<double>(kf->t_ns - older->t_ns) / span : 0.5;
+  }
+  if (erased.older != kNoId || erased.newer != kNoId) erased_[keyframe] = erased;
   if (kf->inertial) RelinkInertialChain(*kf);
   if (last_keyframe_ == keyframe) {
     last_keyframe_ = std::prev(it) == keyframes_.end() ? kNoId : std::prev(it)->first;
@@ -226,18 +236,24 @@ void Map::ApplyScaledRotation(const core::SO3& R_new_old, double scale) {
     lm->min_distance *= scale;
     lm->max_distance *= scale;
   }
-  // T_parent_erased = T_w_parent^-1 T_w_erased: both rotations gain R_new_old on the left,
+  // T_neighbour_erased = T_w_neighbour^-1 T_w_erased: both rotations gain R_new_old on the left,
   // which cancels, and the relative translation scales.
   for (auto& [id, entry] : erased_) {
-    entry.second = core::SE3(entry.second.so3(), scale * entry.second.translation());
+    entry.T_older_erased =
+        core::SE3(entry.T_older_erased.so3(), scale * entry.T_older_erased.translation());
+    entry.T_newer_erased =
+        core::SE3(entry.T_newer_erased.so3(), scale * entry.T_newer_erased.translation());
   }
 }
 
 void Map::TransformBodyFrames(const core::SE3& T_old_new) {
   for (auto& [id, kf] : keyframes_) kf->T_w_b = kf->T_w_b * T_old_new;
-  // T_parent_erased between two old bodies becomes T_new_old T_parent_erased T_old_new.
+  // T_neighbour_erased between two old bodies becomes T_new_old T_neighbour_erased T_old_new.
   const core::SE3 T_new_old = T_old_new.Inverse();
-  for (auto& [id, entry] : erased_) entry.second = T_new_old * entry.second * T_old_new;
+  for (auto& [id, entry] : erased_) {
+    entry.T_older_erased = T_new_old * entry.T_older_erased * T_old_new;
+    entry.T_newer_erased = T_new_old * entry.T_newer_erased * T_old_new;
+  }
 }
 
 void Map::UpdateLandmarkAppearance(LandmarkId landmark) {
@@ -352,16 +368,50 @@ void Map::UpdateConnections(KeyframeId keyframe) {
   }
 }
 
+core::SE3 Map::ErasedPose(const ErasedKeyframe& erased, const core::SE3* T_w_older,
+                          const core::SE3* T_w_newer) {
+  if (T_w_older == nullptr) return *T_w_newer * erased.T_newer_erased;
+  if (T_w_newer == nullptr) return *T_w_older * erased.T_older_erased;
+  return core::InterpolateDecoupled(*T_w_older * erased.T_older_erased,
+                                    *T_w_newer * erased.T_newer_erased, erased.newer_weight);
+}
+
 core::SE3 Map::KeyframePose(KeyframeId id) const {
-  core::SE3 T_parent_kf;  // accumulated along the chain of erased keyframes
-  for (int hops = 0; hops <= static_cast<int>(erased_.size()); ++hops) {
-    if (const Keyframe* kf = keyframe(id)) return kf->T_w_b * T_parent_kf;
-    auto it = erased_.find(id);
-    if (it == erased_.end()) break;
-    T_parent_kf = it->second.second * T_parent_kf;
-    id = it->second.first;
+  if (const Keyframe* kf = keyframe(id)) return kf->T_w_b;
+  // Depth first with an explicit stack: a run of consecutive culled keyframes makes a chain
+  // as long as the run. A neighbour was live when its keyframe was erased, so the chain ends.
+  std::unordered_map<KeyframeId, core::SE3> resolved;
+  std::vector<KeyframeId> pending{id};
+  while (!pending.empty()) {
+    const KeyframeId top = pending.back();
+    if (resolved.count(top)) {  // reached twice, by both neighbours of a later one
+      pending.pop_back();
+      continue;
+    }
+    auto it = erased_.find(top);
+    if (it == erased_.end()) {
+      throw std::out_of_range("Map::KeyframePose: unknown keyframe " + std::to_string(top));
+    }
+    const ErasedKeyframe& erased = it->second;
+    const core::SE3* neighbour_poses[2] = {nullptr, nullptr};
+    bool ready = true;
+    const KeyframeId neighbours[2] = {erased.older, erased.newer};
+    for (int i = 0; i < 2; ++i) {
+      if (neighbours[i] == kNoId) continue;
+      if (const Keyframe* kf = keyframe(neighbours[i])) {
+        neighbour_poses[i] = &kf->T_w_b;
+      } else if (auto done = resolved.find(neighbours[i]); done != resolved.end()) {
+        neighbour_poses[i] = &done->second;
+      } else {
+        pending.push_back(neighbours[i]);
+        ready = false;
+      }
+    }
+    if (!ready) continue;
+    resolved[top] = ErasedPose(erased, neighbour_poses[0], neighbour_poses[1]);
+    pending.pop_back();
   }
-  throw std::out_of_range("Map::KeyframePose: unknown keyframe " + std::to_string(id));
+  return resolved.at(id);
 }
 
 const Keyframe* Map::keyframe(KeyframeId id) const {

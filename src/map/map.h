@@ -73,8 +73,8 @@ class Map {
   ///   landmarks           p_N = scale R_new_old p_W, the mean viewing direction rotated, the
   ///                       distance range scaled;
   ///   keyframe velocities v_N = scale R_new_old v_W (inertial->v_w, where present);
-  ///   erased keyframes    their pose relative to the parent keeps its rotation, its
-  ///                       translation is scaled, so KeyframePose follows.
+  ///   erased keyframes    their poses relative to their neighbours keep their rotations,
+  ///                       their translations are scaled, so KeyframePose follows.
   /// Unchanged: biases and preintegrations (metric, body frame). Velocities that the caller
   /// already has metric in N (the initialiser's output) are set after this call. With a
   /// camera lever arm the camera centres move by (scale - 1) R t_b_c from the similarity of
@@ -112,10 +112,14 @@ class Map {
   /// min_observations keyframes.
   std::vector<LandmarkId> LandmarksOf(const std::vector<KeyframeId>& keyframes,
                                       int min_observations = 1) const;
-  /// Body pose of a keyframe, also after it was erased: an erased keyframe keeps its pose
-  /// relative to its parent at the time, so frames that referenced it follow every later
-  /// correction of the map (ORB-SLAM's trajectory bookkeeping). Throws std::out_of_range for
-  /// an id the map never had.
+  /// Body pose of a keyframe, also after it was erased, so that frames that referenced it
+  /// follow every later correction of the map. An erased keyframe keeps its pose relative to
+  /// its neighbours in time then (the older and the newer keyframe) and is interpolated between
+  /// the two by its time. ORB-SLAM hangs it on its spanning-tree parent instead, often the
+  /// keyframe sharing the most points, a second or more back: when the first VI BA bends the
+  /// map, every frame of such a keyframe moves rigidly with that far keyframe (0.2-0.5 m off on
+  /// the night_very_dark flight at --stride 3). Throws std::out_of_range for an id the map
+  /// never had.
   core::SE3 KeyframePose(KeyframeId id) const;
   KeyframeId first_keyframe() const { return first_keyframe_; }
   KeyframeId last_keyframe() const { return last_keyframe_; }
@@ -132,8 +136,20 @@ class Map {
   /// dense (next_landmark_id_), so this turns the tree search of the hottest lookup of
   /// tracking and mapping into an array access (6.5 % of a VI run's CPU, perf).
   std::vector<Landmark*> landmark_index_;
-  /// Erased keyframe -> (its parent then, T_parent_erased).
-  std::map<KeyframeId, std::pair<KeyframeId, core::SE3>> erased_;
+  /// Where an erased keyframe is: relative to the keyframes next to it in time when it was
+  /// erased (either may be missing, not both). Those may be erased later, never earlier.
+  struct ErasedKeyframe {
+    KeyframeId older = kNoId;
+    KeyframeId newer = kNoId;
+    core::SE3 T_older_erased;
+    core::SE3 T_newer_erased;
+    /// (t_erased - t_older) / (t_newer - t_older): the weight of the newer keyframe.
+    double newer_weight = 0.0;
+  };
+  /// The pose of an erased keyframe from its neighbours' poses (live or resolved).
+  static core::SE3 ErasedPose(const ErasedKeyframe& erased, const core::SE3* T_w_older,
+                              const core::SE3* T_w_newer);
+  std::map<KeyframeId, ErasedKeyframe> erased_;
   KeyframeId next_keyframe_id_ = 0;
   LandmarkId next_landmark_id_ = 0;
   KeyframeId first_keyframe_ = kNoId;

@@ -340,5 +340,57 @@ TEST(Map, AKeyframeErasedBeforeItWasConnectedKeepsAPose) {
   (void)a;
 }
 
+TEST(Map, AnErasedKeyframeIsInterpolatedBetweenItsNeighboursInTime) {
+  Map map;
+  std::vector<KeyframeId> ids;
+  for (int i = 0; i < 5; ++i) {
+    auto kf = MakeKeyframe(10, i + 1, i);
+    kf->t_ns = 1'000'000'000LL * i;
+    ids.push_back(map.AddKeyframe(std::move(kf)));
+  }
+  // ids[1] hangs on the first keyframe in the spanning tree, as after a two-view start.
+  for (int i = 0; i < 20; ++i) {
+    const LandmarkId lm = map.AddLandmark(Eigen::Vector3d(i, 5, 0), ids[0], {0, i % 10});
+    map.AddObservation(lm, ids[1], {0, i % 10});
+  }
+  map.UpdateConnections(ids[1]);
+  ASSERT_EQ(map.keyframe(ids[1])->parent, ids[0]);
+  // A run of culled keyframes, the middle one first: ids[2] refers to ids[1] and ids[3],
+  // both erased later, and ids[1] to ids[3] as well.
+  map.EraseKeyframe(ids[2]);
+  map.EraseKeyframe(ids[1]);
+  map.EraseKeyframe(ids[3]);
+  for (int i = 1; i <= 3; ++i) {
+    EXPECT_LT((map.KeyframePose(ids[i]).translation() - Eigen::Vector3d(i, 0, 0)).norm(), 1e-12);
+  }
+  // A BA bends the map: the first keyframe stays, the last moves 0.8 m sideways. Each erased
+  // keyframe moves by its share of the bend, i / 4 at time i (with a rigid hold on its
+  // parent, the first keyframe, it would not move at all).
+  const core::SE3 T_w_first = map.keyframe(ids[0])->T_w_b;
+  map.mutable_keyframe(ids[4])->T_w_b = core::SE3(core::SO3(), Eigen::Vector3d(4, 0.8, 0));
+  for (int i = 1; i <= 3; ++i) {
+    const Eigen::Vector3d expected(i, 0.2 * i, 0);
+    EXPECT_LT((map.KeyframePose(ids[i]).translation() - expected).norm(), 1e-12) << i;
+    EXPECT_LT(map.KeyframePose(ids[i]).so3().Angle(), 1e-12) << i;
+  }
+  // With a turn too, each is interpolated between its neighbours as they were at its
+  // erasure, recursively: ids[3] between the ends, ids[1] between the first and ids[3],
+  // ids[2] between ids[1] and ids[3].
+  const core::SE3 T_w_last(core::SO3::Exp(Eigen::Vector3d(0, 0, 0.4)), Eigen::Vector3d(4, 0.8, 0));
+  map.mutable_keyframe(ids[4])->T_w_b = T_w_last;
+  auto along = [](const core::SE3& T_w_a, double dx) {
+    return T_w_a * core::SE3(core::SO3(), Eigen::Vector3d(dx, 0, 0));
+  };
+  const core::SE3 p3 =
+      core::InterpolateDecoupled(along(T_w_first, 3), along(T_w_last, -1), 3.0 / 4.0);
+  const core::SE3 p1 = core::InterpolateDecoupled(along(T_w_first, 1), along(p3, -2), 1.0 / 3.0);
+  const core::SE3 p2 = core::InterpolateDecoupled(along(p1, 1), along(p3, -1), 0.5);
+  const core::SE3 expected[3] = {p1, p2, p3};
+  for (int i = 1; i <= 3; ++i) {
+    EXPECT_LT((map.KeyframePose(ids[i]).Inverse() * expected[i - 1]).Log().norm(), 1e-12) << i;
+  }
+  EXPECT_THROW(map.KeyframePose(999), std::out_of_range);
+}
+
 }  // namespace
 }  // namespace panoair::map
