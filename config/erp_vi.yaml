@@ -141,6 +141,8 @@ inertial:                   # Campos et al., ORB-SLAM3 (T-RO 2021), visual-inert
     full_ba_iterations: 50          # ...and its iterations: 15 left seq07 1.5 % too small, the
                                     # refinements' scale (docs/BENCHMARKS.md, session 13)
     full_ba_gravity: true           # that BA re-estimates the gravity direction with the map
+    vi_start_ba_bias_prior: true    # the first one keeps the bias priors above: tilt and b_a
+                                    # are one ambiguity on 2-3 s of map (BENCHMARKS, session 31)
     final_ba_iterations: 50         # VI BA over every keyframe when the run ends (0: none): the
                                     # written trajectory is the joint optimum. seq11 SE3 ATE
                                     # 0.40-0.58 -> 0.03-0.25 m, 3-38 s more (BENCHMARKS, session 18)

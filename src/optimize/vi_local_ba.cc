@@ -137,6 +137,12 @@ ViBAProblem GatherViBAProblem(const map::Map& map, map::KeyframeId current,
     problem.edge_bias_prior_sigma_gyro = noise.gyroscope_random_walk * root_s;
     problem.edge_bias_prior_sigma_accel = noise.accelerometer_random_walk * root_s;
   }
+  if (!edge_before_window && options.estimate_gravity &&
+      options.start_bias_prior_sigma_gyro > 0.0 && options.start_bias_prior_sigma_accel > 0.0) {
+    problem.edge_bias_prior = options.start_bias_prior;
+    problem.edge_bias_prior_sigma_gyro = options.start_bias_prior_sigma_gyro;
+    problem.edge_bias_prior_sigma_accel = options.start_bias_prior_sigma_accel;
+  }
   return problem;
 }
 

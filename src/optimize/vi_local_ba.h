@@ -68,6 +68,16 @@ struct ViLocalBAOptions {
   /// window reaches the chain's start, the oldest keyframe's velocity and biases are then free
   /// too (its pose alone holds the gauge).
   bool estimate_gravity = false;
+  /// With estimate_gravity, once the window reaches the chain's start: a Gaussian prior on the
+  /// oldest keyframe's biases (the bias walk carries it along the chain), about
+  /// start_bias_prior with these sigmas per axis; 0 drops it. Without it the BA trades the
+  /// accelerometer bias against the tilt freely (b_a ~ g * tilt): where the flight turns
+  /// little, two seconds of map cannot tell them apart, and a wrong split is a fake
+  /// acceleration that the local BAs then follow for seconds (ORB-SLAM3's FullInertialBA at the
+  /// initialisation has priors priorG and priorA on the biases for the same reason).
+  imu::ImuBias start_bias_prior;
+  double start_bias_prior_sigma_gyro = 0.0;
+  double start_bias_prior_sigma_accel = 0.0;
   /// Optional: the solve stops at the next iteration once *abort is true (ORB-SLAM's
   /// mbAbortBA, raised when a new keyframe arrives); the iterate reached so far is kept.
   const std::atomic<bool>* abort = nullptr;

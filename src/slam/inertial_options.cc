@@ -73,6 +73,7 @@ void ParseInertialOptions(core::ConfigNode node, InertialOptions* o) {
     init.GetInRange("final_ba_min_fps", &o->init.final_ba_min_fps, 0.0, 1e6);
     init.GetInRange("final_ba_visual_noise_px", &o->init.final_ba_visual_noise_px, 0.0, 100.0);
     init.Get("full_ba_gravity", &o->init.full_ba_gravity);
+    init.Get("vi_start_ba_bias_prior", &o->init.vi_start_ba_bias_prior);
     init.GetInRange("refine_min_sigma_ratio", &o->init.refine_min_sigma_ratio, 1e-3, 100.0);
     init.GetInRange("refine_visual_ba_iterations", &o->init.refine_visual_ba_iterations, 0, 1000);
     init.GetInRange("refine_visual_ba_hold_scale_sigma", &o->init.refine_visual_ba_hold_scale_sigma,

@@ -179,10 +179,14 @@ void System::RunInertialUpdate(bool concurrent) {
   // After a failed refinement the visual BA's map needs the VI BA's velocities and biases back.
   if (vi_initializer_->initialized() && (transform || unbent)) {
     const auto vi_ba_start = std::chrono::steady_clock::now();
+    FullBAStages stages;
+    stages.bias_prior =
+        options_.inertial.init.vi_start_ba_bias_prior && transform && transform->confirms;
     FullViBundleAdjustment(options_.inertial.init.full_ba_window,
-                           options_.inertial.init.full_ba_iterations,
-                           ba_threads);  // with frames held (or sequential)
+                           options_.inertial.init.full_ba_iterations, ba_threads,
+                           stages);  // with frames held (or sequential)
     stats_.imu_vi_ba_ms.push_back(MsSince(vi_ba_start));
+    records_to_repredict_ = true;
   }
   stats_.imu_update_ms.push_back(MsSince(start));
 }
@@ -392,6 +396,7 @@ TrackingResult System::ProcessExtracted(std::size_t image_index, core::Timestamp
     }
   }
   std::unique_lock frames(frame_mutex_);
+  if (records_to_repredict_) RepredictRecordsSinceNewestKeyframe();
   const auto t1 = std::chrono::steady_clock::now();
   TrackingResult result = tracking_->Track(&frame);
   const double total_ms = MsSince(t1);
@@ -436,6 +441,11 @@ TrackingResult System::ProcessExtracted(std::size_t image_index, core::Timestamp
       // sequential night_very_dark run: keyframes moved 0.3-2.1 m by their first VI BA, their
       // frames as far off in the trajectory).
       record.T_ref_b = core::SE3();
+    } else if (record.reference == result.newest_keyframe && result.T_w_newest_keyframe) {
+      // The frame was tracked in the map as it was when its tracking began: relative to the
+      // keyframe's pose then. On its thread, local mapping may have moved the keyframe since
+      // (threaded night_very_dark --stride 3: a frame 0.52 m off, by its keyframe's BA move).
+      record.T_ref_b = result.T_w_newest_keyframe->Inverse() * *result.T_w_b;
     } else {
       record.T_ref_b = map_->KeyframePose(record.reference).Inverse() * *result.T_w_b;
     }
@@ -462,6 +472,51 @@ void System::LinkRecordsToNextKeyframe(map::KeyframeId next) {
     r.T_next_b = kf->T_w_b.Inverse() * map_->KeyframePose(r.reference) * r.T_ref_b;
   }
   first_record_without_next_ = records_.size();
+}
+
+void System::RepredictRecordsSinceNewestKeyframe() {
+  records_to_repredict_ = false;
+  // The frames tracked after the newest keyframe K, while K was queued and mapped, are
+  // relative to K in the map before the update, whose scale may be far off: between the VI
+  // start and the first refinement the local BAs follow a wrong split of tilt and
+  // accelerometer bias (threaded night_very_dark --stride 3: speeds 5-36 % high; the
+  // aggressive-yaw flight: a second of frames up to 2.65 m off). The update put K's velocity
+  // and biases where the whole inertial chain has them; over the second or so since K the IMU
+  // alone carries a pose to centimetres.
+  constexpr core::TimestampNs kMaxSpanNs = 3'000'000'000;
+  std::shared_lock lock(map_->mutex());
+  if (!map_->imu_initialized()) return;
+  const map::KeyframeId newest = map_->last_keyframe();
+  const map::Keyframe* kf = map_->keyframe(newest);
+  if (kf == nullptr || !kf->inertial) return;
+  imu::NavState nav;
+  nav.R_w_b = kf->T_w_b.so3();
+  nav.p_w = kf->T_w_b.translation();
+  nav.v_w = kf->inertial->v_w;
+  imu::Preintegrated since_keyframe(kf->inertial->bias, imu_noise_);
+  core::TimestampNs integrated_to = kf->t_ns;
+  int moved = 0;
+  double largest_move_m = 0.0;
+  for (std::size_t i = first_record_without_next_; i < records_.size(); ++i) {
+    FrameRecord& r = records_[i];
+    if (r.reference != newest || r.t_ns <= kf->t_ns) continue;
+    if (r.t_ns - kf->t_ns > kMaxSpanNs ||
+        !imu_buffer_.IntegrateInto(integrated_to, r.t_ns, &since_keyframe)) {
+      break;
+    }
+    integrated_to = r.t_ns;
+    const imu::NavState predicted = since_keyframe.Predict(nav, g_w_, kf->inertial->bias);
+    const core::SE3 T_ref_b = kf->T_w_b.Inverse() * core::SE3(predicted.R_w_b, predicted.p_w);
+    largest_move_m =
+        std::max(largest_move_m, (T_ref_b.translation() - r.T_ref_b.translation()).norm());
+    r.T_ref_b = T_ref_b;
+    ++moved;
+  }
+  if (moved > 0) {
+    spdlog::debug(
+        "run: {} frames since the newest keyframe re-predicted by the IMU, up to {:.3f} m", moved,
+        largest_move_m);
+  }
 }
 
 core::SE3 System::RecordPose(const FrameRecord& r) const {

@@ -165,6 +165,10 @@ class System {
   };
   // Records since the newest keyframe get it as their `next` (the caller holds the map lock).
   void LinkRecordsToNextKeyframe(map::KeyframeId next);
+  // After an IMU update's VI BA (threaded): the frames tracked since the newest keyframe, in
+  // the map as it was, take their poses from that keyframe's new state and the IMU. Tracking's
+  // thread, frame_mutex_ held (the IMU buffer is that thread's).
+  void RepredictRecordsSinceNewestKeyframe();
   core::SE3 RecordPose(const FrameRecord& r) const;  // under the map lock
   struct Epoch {
     std::vector<io::StampedPose> frames;
@@ -222,6 +226,9 @@ class System {
   std::unique_ptr<Tracking> tracking_;
   std::vector<FrameRecord> records_;
   std::size_t first_record_without_next_ = 0;
+  /// Set by an IMU update's VI BA, cleared by RepredictRecordsSinceNewestKeyframe
+  /// (frame_mutex_).
+  bool records_to_repredict_ = false;
   std::vector<Epoch> archived_;
   /// Held by tracking for each frame (Track and its record) and by the mapping thread while it
   /// moves the map into a new frame and the state below follows (FollowMapTransform), so that

@@ -124,10 +124,16 @@ TrackingResult Tracking::Track(Frame* frame) {
   // PredictStateIMU), which replaces the constant-velocity guess.
   predicted_.reset();
   reference_state_.reset();
-  if (inertial_ != nullptr) {
+  {
     std::shared_lock lock(map_->mutex());
-    predicted_ = inertial_->Predict(*map_, g_w_, inertial_options_.frame_reference);
-    if (predicted_) reference_state_ = inertial_->KeyframeState(*map_);
+    result.newest_keyframe = map_->last_keyframe();
+    if (const map::Keyframe* newest = map_->keyframe(result.newest_keyframe)) {
+      result.T_w_newest_keyframe = newest->T_w_b;
+    }
+    if (inertial_ != nullptr) {
+      predicted_ = inertial_->Predict(*map_, g_w_, inertial_options_.frame_reference);
+      if (predicted_) reference_state_ = inertial_->KeyframeState(*map_);
+    }
   }
   const std::optional<optimize::InertialState> prediction = predicted_;
 

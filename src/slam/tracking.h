@@ -78,6 +78,11 @@ struct TrackingResult {
   /// Visual-inertial mode: the frame kept its IMU prediction because too few inliers
   /// supported it (dead reckoning, at most InertialOptions::dead_reckoning_s).
   bool dead_reckoning = false;
+  /// The newest keyframe and its pose when the frame's tracking began (the prediction's
+  /// reference): the map the frame was tracked in. On its thread, local mapping may move the
+  /// keyframe before the caller reads the map again.
+  map::KeyframeId newest_keyframe = map::kNoId;
+  std::optional<core::SE3> T_w_newest_keyframe;
 };
 
 /// Monocular panoramic tracking in the caller's thread (ORB-SLAM's Tracking, on the sphere):

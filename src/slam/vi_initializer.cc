@@ -1,5 +1,6 @@
 #include "slam/vi_initializer.h"
 
+#include <cmath>
 #include <mutex>
 #include <shared_mutex>
 #include <stdexcept>
@@ -197,6 +198,13 @@ optimize::BAStats ViInitializer::FullBundleAdjustment(
   ba.second_stage_keeps_trust_region = stages.second_stage_keeps_trust_region;
   ba.deadline = stages.deadline;
   ba.estimate_gravity = options_.full_ba_gravity;
+  const optimize::InertialInitOptions& solver = options_.solver;
+  if (stages.bias_prior && solver.prior_gyro_bias_information > 0.0 &&
+      solver.prior_accel_bias_information > 0.0) {
+    ba.start_bias_prior = solver.bias_prior;
+    ba.start_bias_prior_sigma_gyro = 1.0 / std::sqrt(solver.prior_gyro_bias_information);
+    ba.start_bias_prior_sigma_accel = 1.0 / std::sqrt(solver.prior_accel_bias_information);
+  }
   ba.visual_noise_px = stages.visual_noise_px.value_or(options_.visual_noise_px);
   ba.line_delay_s = line_delay_s_;
   ba.num_threads = num_threads;

@@ -25,6 +25,8 @@ struct FullBAStages {
   std::optional<std::chrono::steady_clock::time_point> deadline;
   /// Unset: ViInitializerOptions::visual_noise_px (final_ba_visual_noise_px for the last).
   std::optional<double> visual_noise_px;
+  /// Priors on the biases of the chain's start (ViInitializerOptions::vi_start_ba_bias_prior).
+  bool bias_prior = false;
 };
 
 struct ViInitializerOptions {
@@ -122,6 +124,16 @@ struct ViInitializerOptions {
   /// The full VI BA estimates the gravity direction with the map (see
   /// optimize::ViLocalBAOptions::estimate_gravity).
   bool full_ba_gravity = true;
+  /// The full VI BA at the visual-inertial start (FullBAStages::bias_prior) keeps the
+  /// inertial-only estimate's bias priors (solver.bias_prior, prior_*_bias_information) on
+  /// the biases of the chain's start. Without them that BA, on two or three seconds of map,
+  /// traded the accelerometer bias against the tilt it re-estimates (b_a ~ g * tilt) and left
+  /// a fake acceleration that the local BAs then followed: on night_very_dark 0.2-0.4 m/s^2
+  /// along the flight, the map's speed 3-36 % too high within 3 s, until the first refinement.
+  /// The refinements and the final BA have more turns to separate the two and go without.
+  /// Sequential SE3 ATE: night_very_dark 0.056 -> 0.026 m, seq12 0.252 -> 0.058 m
+  /// (docs/BENCHMARKS.md, session 31).
+  bool vi_start_ba_bias_prior = true;
   /// System sets it from InertialOptions::visual_noise_px: the full VI BA's visual weight.
   double visual_noise_px = 1.0;
   void Check() const;

@@ -427,6 +427,47 @@ TEST_F(ViLocalBATest, FullBAWithGravityRecoversATiltedWorld) {
   EXPECT_GT(without_gravity.rotation_deg, 0.5);
 }
 
+TEST_F(ViLocalBATest, StartBiasPriorHoldsTheChainStartInTheFullBAWithGravity) {
+  SceneOptions scene_options;
+  scene_options.noise_px = 0.0;
+  ViLocalBAOptions options;
+  options.window = 50;  // reaches the chain's start: its oldest keyframe holds the gauge
+  options.estimate_gravity = true;
+  options.start_bias_prior.accel = Eigen::Vector3d(0.05, -0.03, 0.04);
+  options.start_bias_prior_sigma_gyro = 1e-5;
+  options.start_bias_prior_sigma_accel = 1e-5;
+  {
+    ViScene vi = Make(scene_options, 8, 900);
+    const ViBAProblem problem = GatherViBAProblem(*vi.scene.map, vi.ids.back(), options);
+    ASSERT_FALSE(problem.states.empty());
+    EXPECT_FALSE(problem.states[0].fixed);
+    EXPECT_EQ(problem.edge_bias_prior.accel, options.start_bias_prior.accel);
+    EXPECT_EQ(problem.edge_bias_prior_sigma_accel, 1e-5);
+    // Only where the chain's start is free: a local window there holds its state instead.
+    ViLocalBAOptions local = options;
+    local.estimate_gravity = false;
+    EXPECT_EQ(GatherViBAProblem(*vi.scene.map, vi.ids.back(), local).edge_bias_prior_sigma_accel,
+              0.0);
+  }
+  for (const bool with_prior : {false, true}) {
+    SCOPED_TRACE(with_prior);
+    ViScene vi = Make(scene_options, 8, 900);
+    ViLocalBAOptions solve = options;
+    if (!with_prior) solve.start_bias_prior_sigma_gyro = solve.start_bias_prior_sigma_accel = 0.0;
+    solve.max_iterations = 30;
+    ViLocalBundleAdjustment(*vi.scene.map, vi.ids.back(), camera_, T_b_c_, kGravityW, solve);
+    const Eigen::Vector3d accel = vi.scene.map->keyframe(vi.ids.front())->inertial->bias.accel;
+    const double offset = (options.start_bias_prior.accel - vi.bias_true.accel).norm();
+    if (with_prior) {
+      // The prior (0.07 m/s^2 from the truth, sigma 1e-5) wins over the noise-free IMU.
+      EXPECT_LT((accel - options.start_bias_prior.accel).norm(), 0.01 * offset);
+    } else {
+      // Free, the scene's true bias stays.
+      EXPECT_LT((accel - vi.bias_true.accel).norm(), 0.01 * offset);
+    }
+  }
+}
+
 TEST_F(ViLocalBATest, GravityStaysFixedWithoutTheOption) {
   ViScene vi = Make({}, 6, 600);
   core::SO3 R_new_old = core::SO3::Exp(Eigen::Vector3d(0.1, 0, 0));

@@ -42,6 +42,7 @@ TEST(ConfigDefaultsTest, TheViFileShowsTheInertialDefaults) {
   EXPECT_EQ(read.init.full_ba_window, defaults.init.full_ba_window);
   EXPECT_EQ(read.init.full_ba_iterations, defaults.init.full_ba_iterations);
   EXPECT_EQ(read.init.full_ba_gravity, defaults.init.full_ba_gravity);
+  EXPECT_EQ(read.init.vi_start_ba_bias_prior, defaults.init.vi_start_ba_bias_prior);
   EXPECT_EQ(read.init.final_ba_iterations, defaults.init.final_ba_iterations);
   EXPECT_EQ(read.init.final_ba_first_stage_iterations,
             defaults.init.final_ba_first_stage_iterations);
