@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "slam/imu_pose_prediction.h"
+
 namespace panoair::slam {
 namespace {
 
@@ -489,28 +491,30 @@ void System::RepredictRecordsSinceNewestKeyframe() {
   const map::KeyframeId newest = map_->last_keyframe();
   const map::Keyframe* kf = map_->keyframe(newest);
   if (kf == nullptr || !kf->inertial) return;
-  imu::NavState nav;
-  nav.R_w_b = kf->T_w_b.so3();
-  nav.p_w = kf->T_w_b.translation();
-  nav.v_w = kf->inertial->v_w;
-  imu::Preintegrated since_keyframe(kf->inertial->bias, imu_noise_);
-  core::TimestampNs integrated_to = kf->t_ns;
-  int moved = 0;
-  double largest_move_m = 0.0;
+  std::vector<std::size_t> indices;
+  std::vector<core::TimestampNs> times_ns;
   for (std::size_t i = first_record_without_next_; i < records_.size(); ++i) {
-    FrameRecord& r = records_[i];
+    const FrameRecord& r = records_[i];
     if (r.reference != newest || r.t_ns <= kf->t_ns) continue;
-    if (r.t_ns - kf->t_ns > kMaxSpanNs ||
-        !imu_buffer_.IntegrateInto(integrated_to, r.t_ns, &since_keyframe)) {
-      break;
-    }
-    integrated_to = r.t_ns;
-    const imu::NavState predicted = since_keyframe.Predict(nav, g_w_, kf->inertial->bias);
-    const core::SE3 T_ref_b = kf->T_w_b.Inverse() * core::SE3(predicted.R_w_b, predicted.p_w);
+    if (r.t_ns - kf->t_ns > kMaxSpanNs) break;
+    indices.push_back(i);
+    times_ns.push_back(r.t_ns);
+  }
+  optimize::InertialState state;
+  state.T_w_b = kf->T_w_b;
+  state.v_w = kf->inertial->v_w;
+  state.bias = kf->inertial->bias;
+  const std::vector<core::SE3> poses =
+      PredictPosesFromState(state, kf->t_ns, times_ns, imu_buffer_, imu_noise_, g_w_);
+  const core::SE3 T_b_w = kf->T_w_b.Inverse();
+  const int moved = static_cast<int>(poses.size());
+  double largest_move_m = 0.0;
+  for (int k = 0; k < moved; ++k) {
+    FrameRecord& r = records_[indices[k]];
+    const core::SE3 T_ref_b = T_b_w * poses[k];
     largest_move_m =
         std::max(largest_move_m, (T_ref_b.translation() - r.T_ref_b.translation()).norm());
     r.T_ref_b = T_ref_b;
-    ++moved;
   }
   if (moved > 0) {
     spdlog::debug(
