@@ -110,8 +110,9 @@ struct ViBAProblem {
   std::vector<InertialEdge> inertial_edges;
   /// The gravity direction, world frame, unit; a free block when options.estimate_gravity.
   std::array<double, 3> gravity_direction{0.0, 0.0, -1.0};
-  /// options.edge_bias_prior_s: the prior on states[0]'s biases (their estimate at the
-  /// gather) and its sigmas (rad/s, m/s^2); sigmas 0: no prior.
+  /// The prior on states[0]'s biases and its sigmas (rad/s, m/s^2); sigmas 0: no prior.
+  /// states[0] is the keyframe before the window (options.edge_bias_prior_s: its estimate at
+  /// the gather) or the chain's start (options.start_bias_prior).
   imu::ImuBias edge_bias_prior;
   double edge_bias_prior_sigma_gyro = 0.0;
   double edge_bias_prior_sigma_accel = 0.0;
