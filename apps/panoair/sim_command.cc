@@ -25,6 +25,8 @@ struct SimArgs {
   std::filesystem::path out;
   double duration_scale = 1.0;
   std::optional<std::uint64_t> seed;
+  std::optional<std::uint64_t> imu_seed;
+  std::filesystem::path images_from;
   int threads = 0;
   bool resume = false;
 };
@@ -61,15 +63,17 @@ void RunSim(const SimArgs& args) {
   }
   sim::Scenario scenario = sim::LoadScenario(args.scenario, args.duration_scale, args.seed);
   if (args.threads > 0) scenario.render.threads = args.threads;
+  scenario.imu_seed = args.imu_seed;
 
   const auto start = std::chrono::steady_clock::now();
   const sim::Simulator simulator(scenario);
   const sim::Trajectory& traj = simulator.trajectory();
   spdlog::info(
-      "scenario {} (seed {}): {} {:.0f} m in {:.1f} s, cruise {:.2f} m/s, turns r {:.1f} m, "
-      "{} yaw bursts",
-      scenario.name, scenario.seed, scenario.trajectory.pattern.pattern, traj.Length(),
-      traj.duration_s(), traj.cruise_speed(), traj.turn_radius_m(), traj.yaw_bursts().size());
+      "scenario {} (seed {}, IMU seed {}): {} {:.0f} m in {:.1f} s, cruise {:.2f} m/s, turns r "
+      "{:.1f} m, {} yaw bursts",
+      scenario.name, scenario.seed, scenario.ImuSeed(), scenario.trajectory.pattern.pattern,
+      traj.Length(), traj.duration_s(), traj.cruise_speed(), traj.turn_radius_m(),
+      traj.yaw_bursts().size());
   spdlog::info("world {}: clearance to solids >= {:.1f} m, height above ground >= {:.1f} m",
                scenario.world.kind, simulator.min_clearance_m(),
                simulator.min_height_above_ground_m());
@@ -80,7 +84,11 @@ void RunSim(const SimArgs& args) {
 
   ProgressLine progress;
   const auto report = [&progress](std::size_t done, std::size_t total) { progress(done, total); };
-  if (args.resume) {
+  if (!args.images_from.empty()) {
+    const std::size_t taken = simulator.WriteWithImagesFrom(args.out, args.images_from);
+    spdlog::info("took {} images from {}, wrote the IMU and ground truth", taken,
+                 args.images_from.string());
+  } else if (args.resume) {
     const std::size_t kept = simulator.Resume(args.out, report);
     spdlog::info("kept {} of {} images already written, rendered the rest", kept,
                  simulator.image_offsets_ns().size());
@@ -113,11 +121,21 @@ void AddSimCommand(CLI::App& root) {
                   "version")
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "random seed (default: the scenario's)");
+  sub->add_option("--imu-seed", args->imu_seed,
+                  "seed of the IMU's noise and biases alone (default: --seed): another IMU "
+                  "realisation of the same flight, same images");
+  auto* images_from = sub->add_option(
+      "--images-from", args->images_from,
+      "take the images from this complete render of the same scenario, --seed and "
+      "--duration-scale (checked; hard-linked, or copied) and write only the IMU and ground "
+      "truth: with --imu-seed, a new IMU realisation in seconds");
+  images_from->check(CLI::ExistingDirectory);
   sub->add_option("--threads", args->threads, "worker threads (0 = all cores)")
       ->capture_default_str();
   sub->add_flag("--resume", args->resume,
                 "finish an interrupted render into --out: keep its complete images, render the "
-                "rest (same scenario, --seed and --duration-scale; checked first)");
+                "rest (same scenario, --seed, --imu-seed and --duration-scale; checked first)")
+      ->excludes(images_from);
   sub->callback([args] { RunSim(*args); });
 }
 

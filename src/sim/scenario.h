@@ -35,6 +35,9 @@ struct Scenario {
   std::filesystem::path file;
   std::string name;
   std::uint64_t seed = 1;
+  /// Seed of the IMU's noise and biases alone (`panoair sim --imu-seed`): another realisation
+  /// of the same flight's IMU, with the same trajectory, world and images. Unset: seed.
+  std::optional<std::uint64_t> imu_seed;
   core::TimestampNs start_time_ns = 1'600'000'000'000'000'000;  ///< > 2^53, as real data
   TrajectoryOptions trajectory;
   /// "world": altitudes are world z; "terrain": above the ground under the body (hand-held).
@@ -47,6 +50,7 @@ struct Scenario {
   double world_clearance_m = 6.0;  ///< no solid geometry within this of the body path
 
   double duration_s() const { return trajectory.duration_s; }
+  std::uint64_t ImuSeed() const { return imu_seed.value_or(seed); }
 };
 
 /// Reads a scenario strictly (unknown keys and bad values throw core::InputError naming the

@@ -131,7 +131,7 @@ void Simulator::Write(const std::filesystem::path& dir, const SimProgress& progr
 }
 
 void Simulator::WriteImuAndGroundTruth(io::SequenceWriter* writer) const {
-  ImuSimulator imu(*trajectory_, scenario_.imu, scenario_.seed, scenario_.start_time_ns);
+  ImuSimulator imu(*trajectory_, scenario_.imu, scenario_.ImuSeed(), scenario_.start_time_ns);
   imu::ImuSample sample;
   io::GroundTruthState truth;
   while (imu.Next(&sample, &truth)) {

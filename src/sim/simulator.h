@@ -46,6 +46,16 @@ class Simulator {
   /// Returns the number of images kept; progress counts kept images as done.
   std::size_t Resume(const std::filesystem::path& dir, const SimProgress& progress = nullptr) const;
 
+  /// Writes dir (which must not exist or be empty) as Write would, but takes the images from
+  /// images_dir, a complete render of the same trajectory and camera (another --imu-seed, say)
+  /// instead of rendering them: IMU and ground truth are written, each image is hard-linked
+  /// (copied where links fail, e.g. across file systems). images_dir must list exactly this
+  /// scenario's image times, hold each image and have the same cam0/sensor.yaml, and its last
+  /// image must equal its render again; otherwise core::InputError naming the file (and
+  /// line), and dir is removed. Returns the number of images taken.
+  std::size_t WriteWithImagesFrom(const std::filesystem::path& dir,
+                                  const std::filesystem::path& images_dir) const;
+
   /// Camera pose in the world at sequence time t (s): T_w_b(t) * T_b_c.
   core::SE3 CameraPose(double t_s) const;
   /// Image timestamps as offsets (ns) from the sequence start; each exposure (and rolling

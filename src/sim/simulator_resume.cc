@@ -4,7 +4,6 @@
 #include <tbb/parallel_for.h>
 
 #include <filesystem>
-#include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
@@ -13,6 +12,7 @@
 
 #include "core/error.h"
 #include "sim/imu_simulator.h"
+#include "sim/same_text.h"
 #include "sim/simulator.h"
 
 namespace panoair::sim {
@@ -24,23 +24,9 @@ namespace fs = std::filesystem;
 constexpr const char* kCheckedFiles[] = {"cam0/sensor.yaml", "imu0/sensor.yaml", "imu0/data.csv",
                                          "state_groundtruth_estimate0/data.csv"};
 
-// core::InputError at the first line of `found` that differs from `expected`.
-void RequireSameText(const fs::path& expected, const fs::path& found) {
-  std::ifstream a(expected, std::ios::binary), b(found, std::ios::binary);
-  if (!b) throw core::InputError(found, 0, "missing: not a folder panoair sim wrote");
-  std::string line_a, line_b;
-  for (long line = 1;; ++line) {
-    const bool more_a = static_cast<bool>(std::getline(a, line_a));
-    const bool more_b = static_cast<bool>(std::getline(b, line_b));
-    if (!more_a && !more_b) return;
-    if (more_a != more_b || line_a != line_b) {
-      throw core::InputError(found, line,
-                             "differs from what this scenario writes (another scenario, --seed "
-                             "or --duration-scale?); resume with the same ones, or write to a "
-                             "new folder");
-    }
-  }
-}
+constexpr const char* kOtherSequence =
+    "differs from what this scenario writes (another scenario, --seed, --imu-seed or "
+    "--duration-scale?); resume with the same ones, or write to a new folder";
 
 // Removes a folder when it goes out of scope, whatever happens.
 struct RemoveOnExit {
@@ -66,7 +52,7 @@ void Simulator::CheckSameSequence(const fs::path& dir) const {
   }
   for (const char* file : kCheckedFiles) {
     if (fs::exists(scratch.dir / file) || fs::exists(dir / file)) {
-      RequireSameText(scratch.dir / file, dir / file);
+      RequireSameText(scratch.dir / file, dir / file, kOtherSequence);
     }
   }
 }

@@ -208,5 +208,59 @@ TEST(SimulatorE2eTest, ResumeRefusesAFolderOfAnotherSequenceAndLeavesItAlone) {
   EXPECT_FALSE(fs::exists(fs::path(dir).concat(".resume-check"))) << "scratch folder removed";
 }
 
+TEST(SimulatorE2eTest, ImagesFromARenderWithAnotherImuSeedEqualAWholeWrite) {
+  const fs::path render = FreshDir("from_render"), taken = FreshDir("from_taken"),
+                 whole = FreshDir("from_whole");
+  Simulator(TwoSeconds()).Write(render);
+  Scenario other_imu = TwoSeconds();
+  other_imu.imu_seed = 8;
+  const Simulator sim(other_imu);
+  EXPECT_EQ(sim.WriteWithImagesFrom(taken, render), sim.image_offsets_ns().size());
+  sim.Write(whole);
+  const std::map<std::string, std::string> a = AllFiles(whole), b = AllFiles(taken);
+  EXPECT_EQ(a.size(), b.size()) << "no file more or less";
+  for (const auto& [name, bytes] : a) {
+    ASSERT_TRUE(b.count(name)) << name;
+    EXPECT_TRUE(b.at(name) == bytes) << name << " differs from a whole write";
+  }
+  EXPECT_NE(ReadAll(render / "imu0/data.csv"), ReadAll(taken / "imu0/data.csv"))
+      << "another IMU realisation";
+  // The trajectory is the seed's, not the IMU seed's: the true positions are the same.
+  io::SequenceReader r_render(render), r_taken(taken);
+  ASSERT_EQ(r_render.ground_truth().size(), r_taken.ground_truth().size());
+  for (std::size_t i = 0; i < r_render.ground_truth().size(); i += 97) {
+    EXPECT_EQ(r_render.ground_truth()[i].T_w_b.translation(),
+              r_taken.ground_truth()[i].T_w_b.translation())
+        << i;
+    EXPECT_NE(r_render.ground_truth()[i].bias_accel, r_taken.ground_truth()[i].bias_accel) << i;
+  }
+}
+
+TEST(SimulatorE2eTest, ImagesFromRefusesAnotherRenderAndLeavesNothingBehind) {
+  const fs::path render = FreshDir("refuse_render"), out = FreshDir("refuse_out");
+  Simulator(TwoSeconds()).Write(render);
+  const auto refused = [&](const Scenario& scenario, const std::string& expected) {
+    try {
+      Simulator(scenario).WriteWithImagesFrom(out, render);
+      ADD_FAILURE() << "taken: " << expected;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  // Another seed: another world and trajectory, so the last image differs.
+  refused(TwoSeconds(8), ".png: differs from this scenario's render");
+  EXPECT_FALSE(fs::exists(out));
+  // Night lighting's longer exposure moves the image times: the first one is missing.
+  Scenario night = TwoSeconds();
+  night.render.lighting = "night";
+  refused(night, ".png: missing: not a complete render");
+  // A camera file that differs from what this scenario writes is found after the write; an
+  // empty folder given as the output is left empty.
+  std::ofstream(render / "cam0" / "sensor.yaml", std::ios::app) << "# edited\n";
+  fs::create_directories(out);
+  refused(TwoSeconds(), "cam0/sensor.yaml:");
+  EXPECT_TRUE(fs::is_directory(out) && fs::is_empty(out));
+}
+
 }  // namespace
 }  // namespace panoair::sim
