@@ -1,5 +1,7 @@
 #include "slam/imu_pose_prediction.h"
 
+#include <algorithm>
+
 #include "imu/preintegration.h"
 #include "imu/strapdown.h"
 
@@ -27,6 +29,34 @@ std::vector<core::SE3> PredictPosesFromState(const optimize::InertialState& stat
     poses.emplace_back(predicted.R_w_b, predicted.p_w);
   }
   return poses;
+}
+
+RepredictedRecords RepredictRecordsFromState(
+    std::vector<FrameRecord>* records, std::size_t first, map::KeyframeId keyframe,
+    core::TimestampNs keyframe_t_ns, const optimize::InertialState& state, const ImuBuffer& buffer,
+    const imu::NoiseParams& noise, const Eigen::Vector3d& g_w, core::TimestampNs max_span_ns) {
+  std::vector<std::size_t> indices;
+  std::vector<core::TimestampNs> times_ns;
+  for (std::size_t i = first; i < records->size(); ++i) {
+    const FrameRecord& r = (*records)[i];
+    if (r.reference != keyframe || r.t_ns <= keyframe_t_ns) continue;
+    if (r.t_ns - keyframe_t_ns > max_span_ns) break;
+    indices.push_back(i);
+    times_ns.push_back(r.t_ns);
+  }
+  const std::vector<core::SE3> poses =
+      PredictPosesFromState(state, keyframe_t_ns, times_ns, buffer, noise, g_w);
+  const core::SE3 T_b_w = state.T_w_b.Inverse();
+  RepredictedRecords result;
+  result.moved = static_cast<int>(poses.size());
+  for (int k = 0; k < result.moved; ++k) {
+    FrameRecord& r = (*records)[indices[k]];
+    const core::SE3 T_ref_b = T_b_w * poses[k];
+    result.largest_move_m =
+        std::max(result.largest_move_m, (T_ref_b.translation() - r.T_ref_b.translation()).norm());
+    r.T_ref_b = T_ref_b;
+  }
+  return result;
 }
 
 }  // namespace panoair::slam

@@ -491,35 +491,17 @@ void System::RepredictRecordsSinceNewestKeyframe() {
   const map::KeyframeId newest = map_->last_keyframe();
   const map::Keyframe* kf = map_->keyframe(newest);
   if (kf == nullptr || !kf->inertial) return;
-  std::vector<std::size_t> indices;
-  std::vector<core::TimestampNs> times_ns;
-  for (std::size_t i = first_record_without_next_; i < records_.size(); ++i) {
-    const FrameRecord& r = records_[i];
-    if (r.reference != newest || r.t_ns <= kf->t_ns) continue;
-    if (r.t_ns - kf->t_ns > kMaxSpanNs) break;
-    indices.push_back(i);
-    times_ns.push_back(r.t_ns);
-  }
   optimize::InertialState state;
   state.T_w_b = kf->T_w_b;
   state.v_w = kf->inertial->v_w;
   state.bias = kf->inertial->bias;
-  const std::vector<core::SE3> poses =
-      PredictPosesFromState(state, kf->t_ns, times_ns, imu_buffer_, imu_noise_, g_w_);
-  const core::SE3 T_b_w = kf->T_w_b.Inverse();
-  const int moved = static_cast<int>(poses.size());
-  double largest_move_m = 0.0;
-  for (int k = 0; k < moved; ++k) {
-    FrameRecord& r = records_[indices[k]];
-    const core::SE3 T_ref_b = T_b_w * poses[k];
-    largest_move_m =
-        std::max(largest_move_m, (T_ref_b.translation() - r.T_ref_b.translation()).norm());
-    r.T_ref_b = T_ref_b;
-  }
-  if (moved > 0) {
+  const RepredictedRecords result =
+      RepredictRecordsFromState(&records_, first_record_without_next_, newest, kf->t_ns, state,
+                                imu_buffer_, imu_noise_, g_w_, kMaxSpanNs);
+  if (result.moved > 0) {
     spdlog::debug(
-        "run: {} frames since the newest keyframe re-predicted by the IMU, up to {:.3f} m", moved,
-        largest_move_m);
+        "run: {} frames since the newest keyframe re-predicted by the IMU, up to {:.3f} m",
+        result.moved, result.largest_move_m);
   }
 }
 

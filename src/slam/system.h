@@ -14,6 +14,7 @@
 #include "io/sensor_config.h"
 #include "io/tum.h"
 #include "map/map.h"
+#include "slam/frame_record.h"
 #include "slam/imu_buffer.h"
 #include "slam/inertial_options.h"
 #include "slam/inertial_tracker.h"
@@ -151,18 +152,6 @@ class System {
   std::size_t num_landmarks() const;
 
  private:
-  // A tracked frame's pose relative to the keyframes around it in time: the newest keyframe
-  // when it was tracked (reference), and the next one once it exists. Its output pose blends
-  // the two by time, so that it follows the map's later corrections at both ends.
-  struct FrameRecord {
-    core::TimestampNs t_ns = 0;
-    map::KeyframeId reference = map::kNoId;
-    core::SE3 T_ref_b;
-    map::KeyframeId next = map::kNoId;
-    core::SE3 T_next_b;
-    core::TimestampNs reference_t_ns = 0;
-    core::TimestampNs next_t_ns = 0;
-  };
   // Records since the newest keyframe get it as their `next` (the caller holds the map lock).
   void LinkRecordsToNextKeyframe(map::KeyframeId next);
   // After an IMU update's VI BA (threaded): the frames tracked since the newest keyframe, in

@@ -79,5 +79,41 @@ TEST_F(PredictPosesFromStateTest, StopsWhereTheImuEnds) {
   EXPECT_LT((poses[0].translation() - trajectory_.p_w(2.5)).norm(), 5e-3);
 }
 
+TEST_F(PredictPosesFromStateTest, RecordsOfTheKeyframeSinceItTakeTheImuPosesAndNoOthers) {
+  // Keyframe 7 at 1.0 s with its true state; every record starts 5 m off.
+  constexpr map::KeyframeId kKeyframe = 7;
+  const core::SE3 off(core::SO3(), Eigen::Vector3d(5.0, 5.0, 5.0));
+  const auto record = [&](double t, map::KeyframeId reference) {
+    FrameRecord r;
+    r.t_ns = core::SecondsToNs(t);
+    r.reference = reference;
+    r.T_ref_b = off;
+    return r;
+  };
+  std::vector<FrameRecord> records = {
+      record(1.05, kKeyframe),  // before `first`: already linked to a next keyframe
+      record(1.0, kKeyframe),   // the keyframe's own frame
+      record(1.2, kKeyframe),   // re-predicted
+      record(1.4, 5),           // another keyframe's
+      record(1.6, kKeyframe),   // re-predicted
+      record(2.9, kKeyframe),   // beyond the span
+  };
+  const RepredictedRecords result =
+      RepredictRecordsFromState(&records, 1, kKeyframe, core::SecondsToNs(1.0), TrueState(1.0),
+                                buffer_, {}, kGravityW, core::SecondsToNs(1.5));
+  EXPECT_EQ(result.moved, 2);
+  const core::SE3 T_kf_w = trajectory_.T_w_b(1.0).Inverse();
+  for (std::size_t i : {std::size_t{2}, std::size_t{4}}) {
+    const double t = 1e-9 * static_cast<double>(records[i].t_ns);
+    const core::SE3 truth = T_kf_w * trajectory_.T_w_b(t);
+    EXPECT_LT((records[i].T_ref_b.translation() - truth.translation()).norm(), 2e-3) << t;
+    EXPECT_LT((records[i].T_ref_b.so3().Inverse() * truth.so3()).Angle(), 1e-4) << t;
+  }
+  EXPECT_GT(result.largest_move_m, 5.0);
+  for (std::size_t i : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{5}}) {
+    EXPECT_EQ(records[i].T_ref_b.translation(), off.translation()) << "record " << i;
+  }
+}
+
 }  // namespace
 }  // namespace panoair::slam
