@@ -52,7 +52,8 @@ class Simulator {
   /// (copied where links fail, e.g. across file systems). images_dir must list exactly this
   /// scenario's image times, hold each image and have the same cam0/sensor.yaml, and its last
   /// image must equal its render again; otherwise core::InputError naming the file (and
-  /// line), and dir is removed. Returns the number of images taken.
+  /// line), and dir is left as it was (removed, or emptied if it was an empty folder). Returns
+  /// the number of images taken.
   std::size_t WriteWithImagesFrom(const std::filesystem::path& dir,
                                   const std::filesystem::path& images_dir) const;
 
